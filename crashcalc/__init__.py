@@ -1,0 +1,23 @@
+"""crashcalc: point-mass (COLM) and planar impact mechanics (PIM) for two-vehicle collisions.
+
+After R. Brach and M. Brach, "Analysis of Collisions: Point Mass Mechanics and
+Planar Impact Mechanics", Collision 2(1), 2007.
+
+Worksheets (numpy in, numpy out, broadcasting):
+
+* :func:`colm` -- point mass, reconstruction from travel to rest (Fig. 3)
+* :func:`point_mass_impact` -- point mass, forward (e and mu given)
+* :func:`pim` -- planar impact mechanics, forward (Figs. 8 and 10)
+
+Case files: :mod:`crashcalc.case`; goal seek: :func:`seek`;
+command line: ``python -m crashcalc``.
+"""
+
+from .checks import CollisionError, PhysicalWarning
+from .planar import pim
+from .pointmass import colm
+from .pointmass import impact as point_mass_impact
+from .seek import seek
+
+__all__ = ["colm", "pim", "point_mass_impact", "seek", "CollisionError", "PhysicalWarning"]
+__version__ = "0.1.0"

@@ -1,0 +1,79 @@
+"""Frames and angles.
+
+Glossary (used by every docstring in this package)
+--------------------------------------------------
+ground frame x-y
+    Fixed to the road. Angles are in degrees, counter-clockwise positive from +x.
+heading
+    Direction the front of a vehicle points, in the ground frame [deg].
+crush angle Gamma
+    Angle from +x to the normal axis n of the crush plane [deg]. The unit
+    vectors are ``n = (cos G, sin G)`` and ``t = (-sin G, cos G)``. By this
+    project's convention n points from vehicle 1 into vehicle 2, so the
+    vehicles close when the normal relative velocity ``v_rn`` is negative.
+impact center C
+    Located from each vehicle's CG by a distance d_i and an angle phi_i
+    measured counter-clockwise from the vehicle's forward axis to the line CG->C.
+PDOF
+    Principal direction of force on a vehicle [deg]: clockwise positive from the
+    front, 0 when the force arrives head-on at the front.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def wrap180(angle):
+    """Wrap an angle [deg] into [-180, 180).
+
+    >>> round(float(wrap180(321.1)), 6)
+    -38.9
+    """
+    return (np.asarray(angle, dtype=float) + 180.0) % 360.0 - 180.0
+
+
+def sind(angle):
+    """Sine of an angle in degrees, exactly 0 at multiples of 180 deg.
+
+    >>> float(sind(180.0)), float(sind(90.0))
+    (0.0, 1.0)
+    """
+    a = np.remainder(angle, 360.0)
+    return np.where((a == 0.0) | (a == 180.0), 0.0, np.sin(np.deg2rad(a)))
+
+
+def cosd(angle):
+    """Cosine of an angle in degrees, exactly 0 at odd multiples of 90 deg.
+
+    >>> float(cosd(90.0)), float(cosd(180.0))
+    (0.0, -1.0)
+    """
+    a = np.remainder(angle, 360.0)
+    return np.where((a == 90.0) | (a == 270.0), 0.0, np.cos(np.deg2rad(a)))
+
+
+def to_nt(ax, ay, gamma):
+    """x-y components -> n-t components for crush angle ``gamma`` [deg]. Eq. (A8)-(A15) of [1].
+
+    >>> [round(float(c), 6) for c in to_nt(1.0, 0.0, 90.0)]
+    [0.0, -1.0]
+    """
+    c, s = cosd(gamma), sind(gamma)
+    return ax * c + ay * s, -ax * s + ay * c
+
+
+def from_nt(an, at, gamma):
+    """n-t components -> x-y components for crush angle ``gamma`` [deg] (inverse of :func:`to_nt`)."""
+    c, s = cosd(gamma), sind(gamma)
+    return an * c - at * s, an * s + at * c
+
+
+def polar(magnitude, angle):
+    """Vector of ``magnitude`` in direction ``angle`` [deg] -> (x, y)."""
+    return magnitude * cosd(angle), magnitude * sind(angle)
+
+
+def direction(ax, ay):
+    """Direction of the vector (ax, ay) [deg], in (-180, 180]. Eq. (17) of [1] (as atan2)."""
+    return np.rad2deg(np.arctan2(ay, ax))

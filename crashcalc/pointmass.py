@@ -1,0 +1,534 @@
+"""Point-mass mechanics: the article's COLM worksheet (Part 1, Appendix A).
+
+One function per published relation, named after the article's quantity, and
+two worksheet functions that chain them:
+
+* :func:`colm` -- reconstruct pre-impact speeds from post-impact travel to
+  rest (skid to stop + conservation of linear momentum), with restitution,
+  impulse, energy, delta-V and PDOF, as on the article's Fig. 3;
+* :func:`impact` -- the forward point-mass impact: initial velocities, e and
+  mu given, final velocities out.
+
+Everything broadcasts over numpy arrays; scalars in give scalars out. Units are
+any consistent system (``system="US"`` or ``"SI"`` only chooses the default
+g and the 20 mph threshold of the low-speed check). Angles: see
+:mod:`crashcalc.geometry`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import checks as ck
+from .checks import Check
+from .geometry import cosd, direction, from_nt, polar, sind, to_nt
+from .impact import (critical_point_mass_ratio, edr_delta_v, impulse_direction,
+                     impulse_from_momentum, kinetic_energy, pdof, reduced_mass)
+from .results import COLMResult, Energy, Impulse, PointMassImpactResult
+from .units import check_system, speed_in, standard_gravity
+from .validation import number, pair
+
+
+# ---------------------------------------------------------------- relations --
+
+def travel_distance(x, y):
+    """CG travel from separation to rest, d = sqrt(x^2 + y^2). Eq. (1)-(2) of [1].
+
+    >>> round(float(travel_distance(42.0, 52.0)), 2), round(float(travel_distance(32.0, 36.0)), 2)
+    (66.84, 48.17)
+    """
+    return np.hypot(x, y)
+
+
+def departure_angle(x, y):
+    """Post-impact direction of motion phi = atan2(y, x) of the travel to rest [deg].
+
+    >>> round(float(departure_angle(42.0, 52.0)), 1), round(float(departure_angle(32.0, 36.0)), 1)
+    (51.1, 48.4)
+    """
+    return direction(x, y)
+
+
+def skid_to_stop_speed(distance, drag_factor, g):
+    """Speed at separation of a vehicle that slides ``distance`` to rest, V = sqrt(2 g f d). Eq. (3)-(4) of [1].
+
+    Parameters
+    ----------
+    distance : array_like
+        Travel from separation to rest [length].
+    drag_factor : array_like
+        Drag factor f [-].
+    g : array_like
+        Acceleration of gravity [length/s^2].
+
+    Examples
+    --------
+    >>> round(float(skid_to_stop_speed(66.84, 0.70, 32.174)), 1)
+    54.9
+    """
+    return np.sqrt(2.0 * g * drag_factor * distance)
+
+
+def colm_determinant(m1, m2, theta1, theta2):
+    """Determinant of Eq. (5)-(6), m1 m2 (cos th1 sin th2 - sin th1 cos th2).
+
+    Zero when the approach directions are parallel: COLM then cannot separate
+    the two speeds.
+
+    >>> f"{float(colm_determinant(77.70, 77.70, 0.0, 90.0)):.2E}"
+    '6.04E+03'
+    """
+    return m1 * m2 * sind(theta2 - theta1)
+
+
+def colm_impact_speeds(m1, m2, V1, V2, phi1, phi2, theta1, theta2):
+    """Pre-impact speeds from conservation of linear momentum. Eq. (A1), (A2) of [1].
+
+    Parameters
+    ----------
+    m1, m2 : array_like
+        Masses [mass].
+    V1, V2 : array_like
+        Separation speeds [speed].
+    phi1, phi2 : array_like
+        Post-impact directions of motion [deg].
+    theta1, theta2 : array_like
+        Pre-impact directions of motion [deg].
+
+    Returns
+    -------
+    v1, v2 : ndarray
+        Speeds along theta1 and theta2 [speed]; negative means the vehicle moved
+        opposite to its stated direction.
+
+    Examples
+    --------
+    >>> v1, v2 = colm_impact_speeds(77.70, 77.70, 54.87, 46.58, 51.07, 48.37, 0.0, 90.0)
+    >>> round(float(v1), 1), round(float(v2), 1)
+    (65.4, 77.5)
+    """
+    c1, s1, c2, s2 = cosd(theta1), sind(theta1), cosd(theta2), sind(theta2)
+    r1 = m1 * V1 * cosd(phi1) + m2 * V2 * cosd(phi2)      # x momentum, "R1" on Fig. 3
+    r2 = m1 * V1 * sind(phi1) + m2 * V2 * sind(phi2)      # y momentum, "R2" on Fig. 3
+    s = c1 * s2 - s1 * c2
+    v1 = (r1 * s2 - r2 * c2) / (m1 * s)                   # Eq. (A1)
+    v2 = (r1 * s1 - r2 * c1) / (m2 * (c2 * s1 - s2 * c1))  # Eq. (A2)
+    return v1, v2
+
+
+def restitution(V1n, V2n, v1n, v2n):
+    """Coefficient of restitution e = -(V2n - V1n) / (v2n - v1n). Eq. (7), (A16) of [1].
+
+    >>> round(float(restitution(34.48, 30.95, 65.42, 0.0)), 3)
+    -0.054
+    """
+    return -(V2n - V1n) / (v2n - v1n)
+
+
+def impulse_ratio(Pn, Pt):
+    """Impulse ratio mu = Pt / Pn. Eq. (15), (A17) of [1].
+
+    >>> round(float(impulse_ratio(-2405.19, 2977.93)), 3)
+    -1.238
+    """
+    return Pt / Pn
+
+
+def velocity_ratio(v1n, v1t, v2n, v2t):
+    """Ratio of tangential to normal relative velocity, r = (v2t - v1t)/(v2n - v1n). Eq. (14), (A19) of [1].
+
+    >>> round(float(velocity_ratio(61.89, 0.0, 0.0, 73.13)), 2)
+    -1.18
+    """
+    return (v2t - v1t) / (v2n - v1n)
+
+
+def energy_loss_eq12(mbar, v1n, v2n, e, mu, r):
+    """Kinetic energy loss of a point-mass impact. Eq. (12), (A7) of [1].
+
+    KE_loss = 1/2 mbar (v2n - v1n)^2 (1 + e) [(1 - e) + 2 mu r - (1 + e) mu^2]
+
+    It equals the direct difference of the kinetic energies before and after.
+
+    >>> round(float(energy_loss_eq12(38.85, 61.89, 0.0, 0.0, -1.238, -1.1816)))
+    178061
+    """
+    return 0.5 * mbar * (v2n - v1n) ** 2 * (1.0 + e) * ((1.0 - e) + 2.0 * mu * r - (1.0 + e) * mu ** 2)
+
+
+# ------------------------------------------------------------------ helpers --
+
+def masses(mass, weight, g, field_prefix=""):
+    """Per-vehicle masses from either ``mass`` or ``weight`` (weight / g)."""
+    if (mass is None) == (weight is None):
+        raise ValueError(f"{field_prefix}mass: give either mass or weight for the vehicles, not both or neither")
+    if mass is not None:
+        m1, m2 = pair("mass", mass)
+        return (number("mass[0]", m1, low=0, low_open=True), number("mass[1]", m2, low=0, low_open=True))
+    w1, w2 = pair("weight", weight)
+    return (number("weight[0]", w1, low=0, low_open=True) / g, number("weight[1]", w2, low=0, low_open=True) / g)
+
+
+def stack2(a, b):
+    """Stack per-vehicle values on a new leading axis after broadcasting them together."""
+    a, b = np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+    return np.stack([a, b])
+
+
+def vec2(x1, y1, x2, y2):
+    """(2, 2, ...) array: [[x1, y1], [x2, y2]]."""
+    arrs = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x1, y1, x2, y2)))
+    return np.stack([np.stack(arrs[:2]), np.stack(arrs[2:])])
+
+
+def scalarize(x):
+    """0-d arrays become numpy scalars; everything else is returned as is."""
+    x = np.asarray(x)
+    return x[()] if x.ndim == 0 else x
+
+
+def with_nan(x, bad):
+    """``x`` as float with NaN where ``bad`` (the cases refused under invalid='mask')."""
+    x = np.asarray(x, dtype=float)
+    if not np.any(bad):
+        return x
+    return np.where(bad, np.nan, x)
+
+
+def low_speed_limit(system: str) -> float:
+    """20 mph in the system's speed unit: below this closing speed tire forces matter."""
+    return speed_in(system, 20.0, "mph")
+
+
+def low_speed_check(closing, system, where):
+    """The closing-speed check shared by the worksheets; ``where`` is "at C" or ""."""
+    limit = low_speed_limit(system)
+    unit = "ft/s" if system == "US" else "m/s"
+    disp = "mph" if system == "US" else "km/h"
+    from .units import to_display_speed
+    return Check(
+        "low_closing_speed", np.abs(closing) < limit,
+        lambda i: (f"Closing speed{where} is {abs(ck.at(closing, i)):.2f} {unit} "
+                   f"({float(to_display_speed(abs(ck.at(closing, i)), system)):.1f} {disp}), under about 20 mph: "
+                   "tire and other external forces are no longer negligible next to the contact force, so "
+                   "impact mechanics (assumption 2) may not hold."),
+        f"closing speed{where} under about 20 mph: external forces may not be negligible.")
+
+
+def energy_gain_check(loss, initial):
+    return Check(
+        "energy_gained", loss < -1e-9 * np.abs(initial),
+        lambda i: (f"Kinetic energy is gained ({-ck.at(loss, i):,.1f} more after than before): "
+                   "a collision can only lose kinetic energy, so these inputs are not physical."),
+        "kinetic energy gained, which a collision cannot do.")
+
+
+def ratio_checks(mu, mu_c, name="mu_c"):
+    """Impulse ratio beyond the critical ratio, or of the opposite sign."""
+    tol = ck.RATIO_TOLERANCE
+    beyond = np.abs(mu) > np.abs(mu_c) * (1 + tol) + 1e-12
+    opposite = (mu * mu_c < 0) & (np.abs(mu) > 1e-12)
+    return [
+        Check("impulse_ratio_beyond_critical", beyond & ~opposite,
+              lambda i: (f"|mu| = {abs(ck.at(mu, i)):.3f} exceeds the critical ratio |{name}| = "
+                         f"{abs(ck.at(mu_c, i)):.3f}: there is more tangential impulse than sliding at the "
+                         "contact can supply, so the tangential relative velocity reverses."),
+              f"|mu| above the critical ratio |{name}|: more tangential impulse than sliding can supply."),
+        Check("impulse_ratio_opposite", opposite,
+              lambda i: (f"mu = {ck.at(mu, i):.3f} has the opposite sign of the critical ratio {name} = "
+                         f"{ck.at(mu_c, i):.3f}: the tangential impulse would speed up sliding at the contact "
+                         "instead of resisting it."),
+              f"mu of the opposite sign to {name}: the tangential impulse speeds up sliding."),
+    ]
+
+
+def closing_message(v_rn, system, where=""):
+    unit = "ft/s" if system == "US" else "m/s"
+    return lambda i: (f"not closing{where}: the normal relative velocity v_rn = {ck.at(v_rn, i):.3f} {unit} "
+                      "is not negative, so the vehicles are not approaching each other along n. "
+                      "n must point from vehicle 1 into vehicle 2: check the crush angle Gamma "
+                      "(Gamma + 180 reverses n) and the velocities.")
+
+
+# --------------------------------------------------------------- worksheets --
+
+def colm(*, drag_factor, approach_angle, mass=None, weight=None, rest=None, rest_distance=None,
+         departure_angle_deg=None, heading=None, rotation=None, crush_angle=0.0, g=None,
+         system: str = "SI", invalid: str = "raise") -> COLMResult:
+    """The COLM worksheet: pre-impact speeds from post-impact travel to rest.
+
+    Parameters
+    ----------
+    drag_factor : (f1, f2)
+        Drag factors from separation to rest [-], each in (0, 2].
+    approach_angle : (theta1, theta2)
+        Pre-impact directions of motion [deg].
+    mass, weight : (m1, m2) or (W1, W2)
+        Give one: masses [mass], or weights [force] divided by ``g``.
+    rest : ((x1, y1), (x2, y2)), optional
+        CG travel from separation to rest [length].
+    rest_distance, departure_angle_deg : (d1, d2), (phi1, phi2), optional
+        The same travel as a distance [length] >= 0 and a direction [deg].
+    heading : (h1, h2), optional
+        Headings for the PDOF [deg]; default: the approach angles.
+    rotation : (r1, r2), optional
+        Heading change from separation to rest [deg], only for the rotation check.
+    crush_angle : float
+        Gamma, direction of the normal n [deg]; n points from vehicle 1 into vehicle 2.
+    g : float, optional
+        Gravity [length/s^2]; default standard gravity in ``system``.
+    system : {"SI", "US"}
+        Consistent unit system of the inputs (kg-m-s or slug-ft-s).
+    invalid : {"raise", "mask"}
+        On a case that is not a collision COLM can solve (parallel approach,
+        not closing), raise :class:`crashcalc.checks.CollisionError`, or mark
+        it in ``valid`` and set its outputs to NaN.
+
+    Returns
+    -------
+    COLMResult
+
+    Examples
+    --------
+    The article's Example 1 continued (f1 = 0.564):
+
+    >>> res = colm(weight=(2500, 2500), drag_factor=(0.564, 0.70), rest=((42, 52), (32, 36)),
+    ...            approach_angle=(0, 90), system="US")
+    >>> [round(float(v), 2) for v in res.impact_speed]
+    [61.89, 73.13]
+    >>> round(float(res.restitution), 2) + 0.0, round(float(res.impulse_ratio), 2)
+    (0.0, -1.24)
+    >>> [round(float(p), 1) for p in res.pdof]
+    [51.1, -38.9]
+    """
+    system = check_system(system)
+    g = number("g", standard_gravity(system) if g is None else g, low=0, low_open=True)
+    m1, m2 = masses(mass, weight, g)
+    f1, f2 = pair("drag_factor", drag_factor)
+    f1 = number("drag_factor[0]", f1, low=0, high=2, low_open=True)
+    f2 = number("drag_factor[1]", f2, low=0, high=2, low_open=True)
+    th1, th2 = pair("approach_angle", approach_angle)
+    th1, th2 = number("approach_angle[0]", th1), number("approach_angle[1]", th2)
+    h1, h2 = (th1, th2) if heading is None else pair("heading", heading)
+    h1, h2 = number("heading[0]", h1), number("heading[1]", h2)
+    gam = number("crush_angle", crush_angle)
+    if (rest is None) == (rest_distance is None):
+        raise ValueError("rest: give the travel to rest either as rest=((x1, y1), (x2, y2)) "
+                         "or as rest_distance and departure_angle_deg, not both or neither")
+    if rest is not None:
+        (x1, y1), (x2, y2) = (pair(f"rest[{k}]", r) for k, r in enumerate(pair("rest", rest)))
+        x1, y1 = number("rest[0][0]", x1), number("rest[0][1]", y1)
+        x2, y2 = number("rest[1][0]", x2), number("rest[1][1]", y2)
+        d1, d2 = travel_distance(x1, y1), travel_distance(x2, y2)           # Eq. (1)-(2)
+        phi1, phi2 = departure_angle(x1, y1), departure_angle(x2, y2)
+    else:
+        d1, d2 = pair("rest_distance", rest_distance)
+        d1 = number("rest_distance[0]", d1, low=0)
+        d2 = number("rest_distance[1]", d2, low=0)
+        if departure_angle_deg is None:
+            raise ValueError("departure_angle_deg: required with rest_distance")
+        phi1, phi2 = pair("departure_angle_deg", departure_angle_deg)
+        phi1, phi2 = number("departure_angle_deg[0]", phi1), number("departure_angle_deg[1]", phi2)
+    rot1, rot2 = (0.0, 0.0) if rotation is None else pair("rotation", rotation)
+    rot1, rot2 = number("rotation[0]", rot1), number("rotation[1]", rot2)
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        V1, V2 = skid_to_stop_speed(d1, f1, g), skid_to_stop_speed(d2, f2, g)   # Eq. (3)-(4)
+        V1x, V1y = polar(V1, phi1)
+        V2x, V2y = polar(V2, phi2)
+        det = colm_determinant(m1, m2, th1, th2)
+        sin_rel = sind(th2 - th1)
+        parallel = np.abs(sin_rel) < np.sin(np.deg2rad(ck.PARALLEL_LIMIT_DEG))
+        v1, v2 = colm_impact_speeds(m1, m2, V1, V2, phi1, phi2, th1, th2)     # Eq. (A1)-(A2)
+        v1x, v1y = polar(v1, th1)
+        v2x, v2y = polar(v2, th2)
+        v1n, v1t = to_nt(v1x, v1y, gam)                                       # Eq. (A8)-(A9)
+        v2n, v2t = to_nt(v2x, v2y, gam)                                       # Eq. (A10)-(A11)
+        V1n, V1t = to_nt(V1x, V1y, gam)                                       # Eq. (A12)-(A13)
+        V2n, V2t = to_nt(V2x, V2y, gam)                                       # Eq. (A14)-(A15)
+        v_rn, v_rt = v2n - v1n, v2t - v1t
+        not_closing = ~parallel & ~(v_rn < 0)
+
+    sin_limit = ck.PARALLEL_LIMIT_DEG
+    bad_par = ck.resolve_invalid(invalid, parallel, "parallel_approach", lambda i: (
+        f"approach_angle: the pre-impact directions {ck.at(th1, i):g} and {ck.at(th2, i):g} deg are within "
+        f"{sin_limit:g} deg of parallel; COLM (Eq. 5-6) cannot separate the two speeds. "
+        "Valid: directions that differ by more than 1 deg from parallel (0 or 180 deg apart)."))
+    bad_close = ck.resolve_invalid(invalid, not_closing, "not_closing", closing_message(v_rn, system))
+    bad = bad_par | bad_close
+    valid = ~bad
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        px = impulse_from_momentum(m1, V1x, v1x)                              # Eq. (8), (A3)
+        py = impulse_from_momentum(m1, V1y, v1y)                              # Eq. (10), (A4)
+        pn, pt = to_nt(px, py, gam)                                           # Eq. (A5)-(A6)
+        pmag = np.hypot(px, py)                                               # Eq. (16)
+        alpha = impulse_direction(px, py)                                     # Eq. (17)
+        e = restitution(V1n, V2n, v1n, v2n)                                   # Eq. (7)
+        mu = impulse_ratio(pn, pt)                                            # Eq. (15)
+        r = velocity_ratio(v1n, v1t, v2n, v2t)                                # Eq. (14)
+        mbar = reduced_mass(m1, m2)                                           # Eq. (13)
+        mu_c = critical_point_mass_ratio(r, e)
+        t0 = kinetic_energy(m1, v1x, v1y) + kinetic_energy(m2, v2x, v2y)
+        t1 = kinetic_energy(m1, V1x, V1y) + kinetic_energy(m2, V2x, V2y)
+        loss = t0 - t1
+        loss12 = energy_loss_eq12(mbar, v1n, v2n, e, mu, r)                   # Eq. (12), (A7)
+        pct = 100.0 * loss / t0
+        dv1, dv2 = pmag / m1, pmag / m2
+        pd1, pd2 = pdof(h1, alpha), pdof(h2, alpha + 180.0)
+        amplification = 1.0 / np.abs(sin_rel)
+
+    checks = [
+        Check("negative_restitution", e < -ck.RESTITUTION_TOLERANCE,
+              lambda i: (f"e = {ck.at(e, i):.3f} is negative: the vehicles would have passed through each "
+                         "other, which is physically impossible. Check the assumptions: locked wheels from "
+                         "separation to rest (drag factors), the travel distances and the directions."),
+              "e < 0: the vehicles would have passed through each other."),
+        Check("restitution_above_one", e > 1 + ck.RESTITUTION_TOLERANCE,
+              lambda i: (f"e = {ck.at(e, i):.3f} is greater than 1: the vehicles would part faster than they "
+                         "closed, creating energy along n. Check the inputs."),
+              "e > 1: the vehicles part faster than they closed."),
+        *ratio_checks(mu, mu_c),
+        energy_gain_check(loss, t0),
+        low_speed_check(v_rn, system, ""),
+        Check("ill_conditioned", (amplification > ck.CONDITION_WARN) & ~parallel,
+              lambda i: (f"The approach directions are only {ck.at(_from_parallel(th2 - th1), i):.1f} deg from "
+                         f"parallel: COLM is ill-conditioned and amplifies errors in the post-impact data by about "
+                         f"{ck.at(amplification, i):.1f}x (1/|sin(theta2 - theta1)|)."),
+              "approach directions nearly parallel: COLM is ill-conditioned."),
+        *[Check("reversed_approach", v < 0,
+                (lambda i, v=v, k=k: (f"Vehicle {k} impact speed v{k} = {ck.at(v, i):.2f} is negative: the momentum "
+                                      f"balance needs vehicle {k} moving opposite to its stated approach direction. "
+                                      "Check the approach angles and the rest positions.")),
+                f"a negative impact speed: a vehicle moving opposite to its approach direction.")
+          for k, v in ((1, v1), (2, v2))],
+        Check("significant_rotation", (np.abs(rot1) > ck.ROTATION_WARN_DEG) | (np.abs(rot2) > ck.ROTATION_WARN_DEG),
+              lambda i: (f"The vehicles rotate {ck.at(rot1, i):g} and {ck.at(rot2, i):g} deg from separation to rest. "
+                         "COLM ignores rotation (assumption 3) and skid-to-stop assumes uniform deceleration: "
+                         "use planar impact mechanics (PIM) and compare."),
+              "significant rotation that COLM ignores."),
+    ]
+    warnings, flags = ck.collect(checks, valid)
+
+    nan = lambda x: scalarize(with_nan(x, bad))  # noqa: E731
+    nan2 = lambda a, b: with_nan(stack2(a, b), bad)  # noqa: E731
+    nanv = lambda *c: with_nan(vec2(*c), bad)  # noqa: E731
+    return COLMResult(
+        system=system, mass=stack2(m1, m2), gravity=scalarize(g), crush_angle=scalarize(gam),
+        drag_factor=stack2(f1, f2),
+        travel_distance=stack2(d1, d2), departure_angle=stack2(phi1, phi2),
+        separation_speed=stack2(V1, V2), separation_velocity=vec2(V1x, V1y, V2x, V2y),
+        approach_angle=stack2(th1, th2), heading=stack2(h1, h2),
+        determinant=scalarize(det), momentum=stack2(m1 * V1x + m2 * V2x, m1 * V1y + m2 * V2y),
+        impact_speed=nan2(v1, v2), impact_velocity=nanv(v1x, v1y, v2x, v2y),
+        impact_velocity_nt=nanv(v1n, v1t, v2n, v2t), separation_velocity_nt=vec2(V1n, V1t, V2n, V2t),
+        closing_velocity=nan2(v_rn, v_rt),
+        restitution=nan(e), impulse_ratio=nan(mu), velocity_ratio=nan(r), reduced_mass=scalarize(mbar),
+        critical_impulse_ratio=nan(mu_c),
+        impulse=Impulse(nan(px), nan(py), nan(pn), nan(pt), nan(pmag), nan(alpha)),
+        energy=Energy(nan(t0), scalarize(t1), nan(loss), nan(pct), loss_eq12=nan(loss12)),
+        delta_v=nan2(dv1, dv2), pdof=nan2(pd1, pd2),
+        edr_delta_v=nan2(edr_delta_v(dv1, pd1), edr_delta_v(dv2, pd2)),
+        valid=scalarize(valid), warnings=warnings, flags=flags,
+    )
+
+
+def _from_parallel(delta):
+    """Smallest angle [deg] between two directions differing by ``delta``, taken as lines."""
+    d = np.abs(np.asarray(delta, dtype=float)) % 180.0
+    return np.minimum(d, 180.0 - d)
+
+
+def impact(*, velocity, restitution, mass=None, weight=None, impulse_ratio=None, impulse_ratio_pct=None,
+           heading=None, crush_angle=0.0, g=None, system: str = "SI", invalid: str = "raise") -> PointMassImpactResult:
+    """Forward point-mass impact: initial velocities, e and mu in; final velocities out.
+
+    P_n = mbar (1 + e) v_rn, P_t = mu P_n on vehicle 1 (the planar solution,
+    Eq. 26-29 of [1], with zero lever arms).
+
+    Parameters
+    ----------
+    velocity : ((v1x, v1y), (v2x, v2y))
+        Initial velocities [speed].
+    restitution : float
+        e in [0, 1].
+    mass, weight : (m1, m2) or (W1, W2)
+        Masses [mass], or weights [force] (divided by ``g``).
+    impulse_ratio, impulse_ratio_pct : float, optional
+        mu directly, or as a percent of the critical ratio mu_c (default 100 %).
+    heading : (h1, h2), optional
+        Headings [deg] for the PDOF; default: the directions of the initial velocities.
+    crush_angle : float
+        Gamma [deg]; n points from vehicle 1 into vehicle 2.
+    g, system, invalid
+        As for :func:`colm`.
+
+    Examples
+    --------
+    Example 1 continued run forward with e = 0 and mu = -1.238 returns its separation velocities:
+
+    >>> res = impact(weight=(2500, 2500), velocity=((61.89, 0), (0, 73.13)), restitution=0.0,
+    ...              impulse_ratio=-1.238, system="US")
+    >>> [round(float(c), 2) for c in res.velocity[0]]
+    [30.95, 38.31]
+    """
+    system = check_system(system)
+    g = number("g", standard_gravity(system) if g is None else g, low=0, low_open=True)
+    m1, m2 = masses(mass, weight, g)
+    (v1x, v1y), (v2x, v2y) = (pair(f"velocity[{k}]", v) for k, v in enumerate(pair("velocity", velocity)))
+    v1x, v1y = number("velocity[0][0]", v1x), number("velocity[0][1]", v1y)
+    v2x, v2y = number("velocity[1][0]", v2x), number("velocity[1][1]", v2y)
+    e = number("restitution", restitution, low=0, high=1)
+    gam = number("crush_angle", crush_angle)
+    h1, h2 = (direction(v1x, v1y), direction(v2x, v2y)) if heading is None else pair("heading", heading)
+    h1, h2 = number("heading[0]", h1), number("heading[1]", h2)
+    if impulse_ratio is not None and impulse_ratio_pct is not None:
+        raise ValueError("impulse_ratio: give impulse_ratio or impulse_ratio_pct, not both")
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        v1n, v1t = to_nt(v1x, v1y, gam)
+        v2n, v2t = to_nt(v2x, v2y, gam)
+        v_rn, v_rt = v2n - v1n, v2t - v1t
+        r = v_rt / v_rn
+        mu_c = critical_point_mass_ratio(r, e)
+    bad = ck.resolve_invalid(invalid, ~(v_rn < 0), "not_closing", closing_message(v_rn, system))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if impulse_ratio is not None:
+            mu = number("impulse_ratio", impulse_ratio)
+        else:
+            pct = number("impulse_ratio_pct", 100.0 if impulse_ratio_pct is None else impulse_ratio_pct)
+            mu = pct / 100.0 * mu_c
+        mbar = reduced_mass(m1, m2)
+        pn = mbar * (1.0 + e) * v_rn
+        pt = mu * pn
+        V1n, V1t = v1n + pn / m1, v1t + pt / m1
+        V2n, V2t = v2n - pn / m2, v2t - pt / m2
+        V1x, V1y = from_nt(V1n, V1t, gam)
+        V2x, V2y = from_nt(V2n, V2t, gam)
+        px, py = from_nt(pn, pt, gam)
+        pmag, alpha = np.hypot(px, py), impulse_direction(px, py)
+        t0 = kinetic_energy(m1, v1x, v1y) + kinetic_energy(m2, v2x, v2y)
+        t1 = kinetic_energy(m1, V1x, V1y) + kinetic_energy(m2, V2x, V2y)
+        loss = t0 - t1
+        dv1, dv2 = pmag / m1, pmag / m2
+        pd1, pd2 = pdof(h1, alpha), pdof(h2, alpha + 180.0)
+    valid = ~bad
+    warnings, flags = ck.collect([*ratio_checks(mu, mu_c), energy_gain_check(loss, t0),
+                                  low_speed_check(v_rn, system, "")], valid)
+    nan = lambda x: scalarize(with_nan(x, bad))  # noqa: E731
+    nan2 = lambda a, b: with_nan(stack2(a, b), bad)  # noqa: E731
+    nanv = lambda *c: with_nan(vec2(*c), bad)  # noqa: E731
+    return PointMassImpactResult(
+        system=system, mass=stack2(m1, m2), crush_angle=scalarize(gam), heading=stack2(h1, h2),
+        initial_velocity=vec2(v1x, v1y, v2x, v2y), initial_velocity_nt=vec2(v1n, v1t, v2n, v2t),
+        initial_speed=stack2(np.hypot(v1x, v1y), np.hypot(v2x, v2y)),
+        closing_velocity=stack2(v_rn, v_rt), velocity_ratio=nan(r), reduced_mass=scalarize(mbar),
+        restitution=scalarize(e), critical_impulse_ratio=nan(mu_c), impulse_ratio=nan(mu),
+        velocity=nanv(V1x, V1y, V2x, V2y), velocity_nt=nanv(V1n, V1t, V2n, V2t),
+        speed=nan2(np.hypot(V1x, V1y), np.hypot(V2x, V2y)),
+        impulse=Impulse(nan(px), nan(py), nan(pn), nan(pt), nan(pmag), nan(alpha)),
+        energy=Energy(scalarize(t0), nan(t1), nan(loss), nan(100.0 * loss / t0)),
+        delta_v=nan2(dv1, dv2), pdof=nan2(pd1, pd2),
+        edr_delta_v=nan2(edr_delta_v(dv1, pd1), edr_delta_v(dv2, pd2)),
+        valid=scalarize(valid), warnings=warnings, flags=flags,
+    )

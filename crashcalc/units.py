@@ -1,0 +1,165 @@
+"""Unit systems, converted at the boundary with pint.
+
+The mechanics in :mod:`crashcalc.pointmass` and :mod:`crashcalc.planar` work in
+one *consistent* system and never convert: every equation of the article holds
+unchanged in either of the two systems below. This module is the only place
+that knows how a foot relates to a metre; it asks pint, it types no factor.
+
+========  =============  =================  ===============
+quantity  US             SI                 shown beside
+========  =============  =================  ===============
+weight    lb (force)     N                  --
+mass      lb-s^2/ft      kg                 --
+length    ft             m                  --
+speed     ft/s           m/s                mph / km/h
+inertia   lb-ft-s^2      kg-m^2             --
+energy    ft-lb          J                  --
+impulse   lb-s           N-s                --
+accel.    ft/s^2         m/s^2              --
+angle     deg            deg                --
+yaw rate  deg/s          deg/s              --
+========  =============  =================  ===============
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+import pint
+
+ureg = pint.UnitRegistry()
+
+#: The two unit systems a case can be written in.
+SYSTEMS = ("US", "SI")
+
+#: pint spelling of each kind of quantity, per system.
+UNITS: dict[str, dict[str, str]] = {
+    "US": {
+        "weight": "lbf",
+        "mass": "lbf * s ** 2 / ft",
+        "length": "ft",
+        "speed": "ft / s",
+        "speed_display": "mph",
+        "acceleration": "ft / s ** 2",
+        "inertia": "lbf * ft * s ** 2",
+        "energy": "ft * lbf",
+        "impulse": "lbf * s",
+        "angle": "deg",
+        "yaw_rate": "deg / s",
+        "dimensionless": "",
+        "percent": "",
+    },
+    "SI": {
+        "weight": "N",
+        "mass": "kg",
+        "length": "m",
+        "speed": "m / s",
+        "speed_display": "km / h",
+        "acceleration": "m / s ** 2",
+        "inertia": "kg * m ** 2",
+        "energy": "J",
+        "impulse": "N * s",
+        "angle": "deg",
+        "yaw_rate": "deg / s",
+        "dimensionless": "",
+        "percent": "",
+    },
+}
+
+#: How each kind of quantity is written for people, per system.
+LABELS: dict[str, dict[str, str]] = {
+    "US": {
+        "weight": "lb", "mass": "lb-s²/ft", "length": "ft", "speed": "ft/s",
+        "speed_display": "mph", "acceleration": "ft/s²", "inertia": "lb-ft-s²",
+        "energy": "ft-lb", "impulse": "lb-s", "angle": "deg", "yaw_rate": "deg/s",
+        "dimensionless": "", "percent": "%",
+    },
+    "SI": {
+        "weight": "N", "mass": "kg", "length": "m", "speed": "m/s",
+        "speed_display": "km/h", "acceleration": "m/s²", "inertia": "kg-m²",
+        "energy": "J", "impulse": "N-s", "angle": "deg", "yaw_rate": "deg/s",
+        "dimensionless": "", "percent": "%",
+    },
+}
+
+#: Suffix of the key that carries a speed in its display unit in result JSON.
+DISPLAY_SUFFIX = {"US": "_mph", "SI": "_kmh"}
+
+
+def check_system(system: str) -> str:
+    """Return ``system`` if it is one of :data:`SYSTEMS`, else raise ``ValueError``."""
+    if system not in SYSTEMS:
+        raise ValueError(f"units: must be one of 'US' or 'SI'; got {system!r}")
+    return system
+
+
+@lru_cache(maxsize=None)
+def factor(kind: str, source: str, target: str) -> float:
+    """Multiplier taking a ``kind`` quantity from ``source`` to ``target`` units.
+
+    ``source`` and ``target`` are system names ("US", "SI") or the special
+    ``"display"`` suffix form ``"US:speed_display"`` is not used: ask for
+    ``kind="speed_display"`` instead.
+
+    >>> round(factor("length", "US", "SI"), 4)
+    0.3048
+    """
+    check_system(source)
+    check_system(target)
+    if kind in ("dimensionless", "percent", "angle", "yaw_rate"):
+        return 1.0
+    src, dst = UNITS[source][kind], UNITS[target][kind]
+    return float(ureg.Quantity(1.0, src).to(dst).magnitude)
+
+
+def convert(value, kind: str, source: str, target: str):
+    """Convert ``value`` (scalar or array) of ``kind`` from ``source`` to ``target`` system."""
+    if source == target:
+        return value
+    f = factor(kind, source, target)
+    return np.asarray(value, dtype=float) * f if np.ndim(value) else float(value) * f
+
+
+@lru_cache(maxsize=None)
+def display_factor(system: str) -> float:
+    """Multiplier from the system's speed unit to its display unit (mph or km/h).
+
+    >>> round(display_factor("US"), 4)
+    0.6818
+    """
+    check_system(system)
+    return float(ureg.Quantity(1.0, UNITS[system]["speed"]).to(UNITS[system]["speed_display"]).magnitude)
+
+
+def to_display_speed(value, system: str):
+    """Speed in the system's unit -> mph (US) or km/h (SI)."""
+    return np.asarray(value, dtype=float) * display_factor(system)
+
+
+def from_display_speed(value, system: str):
+    """mph (US) or km/h (SI) -> speed in the system's unit."""
+    return np.asarray(value, dtype=float) / display_factor(system)
+
+
+@lru_cache(maxsize=None)
+def standard_gravity(system: str) -> float:
+    """Standard gravity in the system's acceleration unit (32.174 ft/s², 9.80665 m/s²).
+
+    >>> round(standard_gravity("US"), 3), standard_gravity("SI")
+    (32.174, 9.80665)
+    """
+    check_system(system)
+    return float(ureg.Quantity(1.0, "standard_gravity").to(UNITS[system]["acceleration"]).magnitude)
+
+
+@lru_cache(maxsize=None)
+def speed_in(system: str, magnitude: float, unit: str) -> float:
+    """A speed given in any unit pint knows (``speed_in("US", 20, "mph")``), in the system's unit."""
+    check_system(system)
+    return float(ureg.Quantity(magnitude, unit).to(UNITS[system]["speed"]).magnitude)
+
+
+def label(kind: str, system: str) -> str:
+    """Human unit label of ``kind`` in ``system`` ("ft/s", "kg-m²", ...)."""
+    return LABELS[check_system(system)][kind]
