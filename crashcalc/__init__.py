@@ -9,7 +9,7 @@ Worksheets (numpy in, numpy out, broadcasting):
 * :func:`point_mass_impact` -- point mass, forward (e and mu given)
 * :func:`pim` -- planar impact mechanics, forward (Figs. 8 and 10)
 
-Case files: :mod:`crashcalc.case`; goal seek: :func:`seek`;
+Case files: :mod:`crashcalc.case`; goal seek: :func:`crashcalc.seek.seek`;
 command line: ``python -m crashcalc``.
 """
 
@@ -17,7 +17,6 @@ from .checks import CollisionError, PhysicalWarning
 from .planar import pim
 from .pointmass import colm
 from .pointmass import impact as point_mass_impact
-from .seek import seek
 
-__all__ = ["colm", "pim", "point_mass_impact", "seek", "CollisionError", "PhysicalWarning"]
+__all__ = ["colm", "pim", "point_mass_impact", "CollisionError", "PhysicalWarning"]
 __version__ = "0.1.0"

@@ -19,6 +19,10 @@ import numpy as np
 #: sheets' two decimals (so a goal-seek result of -4e-5 is not flagged).
 RESTITUTION_TOLERANCE = 0.005
 
+#: The vehicles close only if v_rn < -CLOSING_EPS x (|v_rn| + |v_rt| + both speeds): a closing
+#: speed at round-off level is not a collision.
+CLOSING_EPS = 1e-9
+
 #: Relative slack on comparisons with the critical impulse ratio.
 RATIO_TOLERANCE = 1e-6
 
@@ -104,6 +108,12 @@ def at(a, idx: tuple) -> float:
     sub = idx[len(idx) - arr.ndim:]
     sub = tuple(0 if arr.shape[k] == 1 else i for k, i in enumerate(sub))
     return float(arr[sub])
+
+
+def not_closing(v_rn, v_rt, *speeds):
+    """True where the normal relative velocity at C is not clearly negative (see CLOSING_EPS)."""
+    scale = np.abs(v_rn) + np.abs(v_rt) + sum(np.abs(s) for s in speeds)
+    return ~(v_rn < -CLOSING_EPS * scale)
 
 
 def resolve_invalid(invalid: str, bad: np.ndarray, code: str, message: Callable[[tuple], str]) -> np.ndarray:

@@ -32,7 +32,7 @@ def kinetic_energy(mass, vx, vy, inertia=0.0, yaw_rate=0.0):
     """Translational plus yaw kinetic energy; ``yaw_rate`` in [rad/s] here.
 
     >>> round(float(kinetic_energy(77.71, 61.9, 0.0)), 1)
-    148876.2
+    148877.2
     """
     return 0.5 * mass * (vx * vx + vy * vy) + 0.5 * inertia * yaw_rate * yaw_rate
 
@@ -71,7 +71,7 @@ def edr_delta_v(delta_v, pdof_deg):
     """Component of a vehicle's delta-V along its heading, as an axial EDR records it. Eq. (33) of [1].
 
     >>> round(float(edr_delta_v(18.4, 46.1)), 2)
-    12.75
+    12.76
     """
     return delta_v * np.cos(np.deg2rad(pdof_deg))
 

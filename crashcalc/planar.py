@@ -157,7 +157,7 @@ def energy_split(mbar, A, B, C, v_rn, v_rt, Pn, Pt):
     --------
     >>> n, t, nr, tr = energy_split(38.855, 2.0291, 0.38683, 1.3890, -61.9, 73.14, -989.05, 1029.41)
     >>> round(float(n)), round(float(t)), [round(float(x)) for x in nr]
-    (30611, 37646, [25543, 35679])
+    (30612, 37646, [25543, 35680])
     """
     D = 1.0 + C
     total = Pn * v_rn + Pt * v_rt - (A * Pn * Pn + D * Pt * Pt - 2.0 * B * Pn * Pt) / (2.0 * mbar)
@@ -255,7 +255,7 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
         raise ValueError("impulse_ratio: give impulse_ratio or impulse_ratio_pct, not both")
     w1, w2 = np.deg2rad(w1d), np.deg2rad(w2d)
 
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         mbar = reduced_mass(m1, m2)                                           # Eq. (13)
         d_a, d_b, d_c, d_d = lever_arms(h1, phi1, d1, h2, phi2, d2, gam)
         A, B, C = coefficients(mbar, I1, I2, d_a, d_b, d_c, d_d)
@@ -273,7 +273,8 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
             mu = pct / 100.0 * mu0
         q = q_factor(A, B, mu)
 
-    bad = ck.resolve_invalid(invalid, ~(v_rn < 0), "not_closing", closing_message(v_rn, system, " at C"))
+    bad = ck.resolve_invalid(invalid, ck.not_closing(v_rn, v_rt, np.hypot(v1x, v1y), np.hypot(v2x, v2y)),
+                             "not_closing", closing_message(v_rn, system, " at C"))
     singular = ~bad & ~(q > 0) | ~np.isfinite(mu)
     bad = bad | ck.resolve_invalid(invalid, singular & ~bad, "singular", lambda i: (
         f"impulse_ratio: mu = {ck.at(mu, i):.4g} makes A - mu B = {ck.at(A - mu * B, i):.4g} not positive "
@@ -302,18 +303,12 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
         c_init = vec2(v1n + d_c * w1, v1t - d_d * w1, v2n - d_a * w2, v2t + d_b * w2)
         c_final = vec2(V1n + d_c * W1, V1t - d_d * W1, V2n - d_a * W2, V2t + d_b * W2)
         rot_share = rot_f / t1
+        pct_of = lambda x: 100.0 * x / t0  # noqa: E731
+        loss_pct, normal_pct, tangential_pct = pct_of(loss), pct_of(normal), pct_of(tangential)
 
     valid = ~bad
-    checks = [
-        *ratio_checks(mu, mu0, "mu_0"),
-        energy_gain_check(loss, t0),
-        low_speed_check(v_rn, system, " at C"),
-        Check("significant_rotation", rot_share > ck.ROTATION_ENERGY_SHARE,
-              lambda i: (f"{100 * ck.at(rot_share, i):.1f} % of the kinetic energy after impact is yaw rotation "
-                         f"(final yaw rates {ck.at(np.rad2deg(W1), i):.1f} and {ck.at(np.rad2deg(W2), i):.1f} deg/s): "
-                         "a point-mass (COLM) analysis of this collision would ignore it."),
-              "significant rotation that a point-mass (COLM) analysis would ignore."),
-    ]
+    with np.errstate(all="ignore"):
+        checks = _pim_checks(mu, mu0, r, loss, tangential, t0, v_rn, system, rot_share, W1, W2)
     warnings, flags = ck.collect(checks, valid)
 
     nan = lambda x: scalarize(with_nan(x, bad))  # noqa: E731
@@ -335,12 +330,31 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
         velocity_c_nt=with_nan(c_final, bad), speed=nan2(np.hypot(V1x, V1y), np.hypot(V2x, V2y)),
         yaw_rate=nan2(np.rad2deg(W1), np.rad2deg(W2)),
         impulse=Impulse(nan(px), nan(py), nan(Pn), nan(Pt), nan(pmag), nan(alpha)),
-        energy=Energy(scalarize(t0), nan(t1), nan(loss), nan(100.0 * loss / t0),
+        energy=Energy(scalarize(t0), nan(t1), nan(loss), nan(loss_pct),
                       normal=nan(normal), tangential=nan(tangential),
-                      normal_pct=nan(100.0 * normal / t0), tangential_pct=nan(100.0 * tangential / t0),
+                      normal_pct=nan(normal_pct), tangential_pct=nan(tangential_pct),
                       normal_range=with_nan(n_range, bad), tangential_range=with_nan(t_range, bad),
                       rotational_final=nan(rot_f)),
         delta_v=nan2(dv1, dv2), pdof=nan2(pd1, pd2),
         edr_delta_v=nan2(edr_delta_v(dv1, pd1), edr_delta_v(dv2, pd2)),
         valid=scalarize(valid), warnings=warnings, flags=flags,
     )
+
+
+def _pim_checks(mu, mu0, r, loss, tangential, t0, v_rn, system, rot_share, W1, W2):
+    return [
+        *ratio_checks(mu, mu0, "mu_0"),
+        energy_gain_check(loss, t0),
+        Check("tangential_energy_gain", tangential < -1e-9 * np.abs(t0),
+              lambda i: (f"The tangential impulse adds {-ck.at(tangential, i):,.1f} of energy at C (its work is "
+                         "negative): sliding and shearing at the contact can only dissipate energy. mu pushes "
+                         "along the sliding (r = " f"{ck.at(r, i):.3f}, mu = {ck.at(mu, i):.3f}); choose a smaller |mu| "
+                         "of the sign of r."),
+              "the tangential impulse adds energy at C, which friction cannot do."),
+        low_speed_check(v_rn, system, " at C"),
+        Check("significant_rotation", rot_share > ck.ROTATION_ENERGY_SHARE,
+              lambda i: (f"{100 * ck.at(rot_share, i):.1f} % of the kinetic energy after impact is yaw rotation "
+                         f"(final yaw rates {ck.at(np.rad2deg(W1), i):.1f} and {ck.at(np.rad2deg(W2), i):.1f} deg/s): "
+                         "a point-mass (COLM) analysis of this collision would ignore it."),
+              "significant rotation that a point-mass (COLM) analysis would ignore."),
+    ]

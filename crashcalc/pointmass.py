@@ -151,7 +151,7 @@ def energy_loss_eq12(mbar, v1n, v2n, e, mu, r):
     It equals the direct difference of the kinetic energies before and after.
 
     >>> round(float(energy_loss_eq12(38.85, 61.89, 0.0, 0.0, -1.238, -1.1816)))
-    178061
+    178051
     """
     return 0.5 * mbar * (v2n - v1n) ** 2 * (1.0 + e) * ((1.0 - e) + 2.0 * mu * r - (1.0 + e) * mu ** 2)
 
@@ -227,7 +227,7 @@ def ratio_checks(mu, mu_c, name="mu_c"):
     """Impulse ratio beyond the critical ratio, or of the opposite sign."""
     tol = ck.RATIO_TOLERANCE
     beyond = np.abs(mu) > np.abs(mu_c) * (1 + tol) + 1e-12
-    opposite = (mu * mu_c < 0) & (np.abs(mu) > 1e-12)
+    opposite = (np.sign(mu) * np.sign(mu_c) < 0) & (np.abs(mu) > 1e-12)
     return [
         Check("impulse_ratio_beyond_critical", beyond & ~opposite,
               lambda i: (f"|mu| = {abs(ck.at(mu, i)):.3f} exceeds the critical ratio |{name}| = "
@@ -332,7 +332,7 @@ def colm(*, drag_factor, approach_angle, mass=None, weight=None, rest=None, rest
     rot1, rot2 = (0.0, 0.0) if rotation is None else pair("rotation", rotation)
     rot1, rot2 = number("rotation[0]", rot1), number("rotation[1]", rot2)
 
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         V1, V2 = skid_to_stop_speed(d1, f1, g), skid_to_stop_speed(d2, f2, g)   # Eq. (3)-(4)
         V1x, V1y = polar(V1, phi1)
         V2x, V2y = polar(V2, phi2)
@@ -347,7 +347,7 @@ def colm(*, drag_factor, approach_angle, mass=None, weight=None, rest=None, rest
         V1n, V1t = to_nt(V1x, V1y, gam)                                       # Eq. (A12)-(A13)
         V2n, V2t = to_nt(V2x, V2y, gam)                                       # Eq. (A14)-(A15)
         v_rn, v_rt = v2n - v1n, v2t - v1t
-        not_closing = ~parallel & ~(v_rn < 0)
+        not_closing = ~parallel & ck.not_closing(v_rn, v_rt, V1, V2)
 
     sin_limit = ck.PARALLEL_LIMIT_DEG
     bad_par = ck.resolve_invalid(invalid, parallel, "parallel_approach", lambda i: (
@@ -358,7 +358,7 @@ def colm(*, drag_factor, approach_angle, mass=None, weight=None, rest=None, rest
     bad = bad_par | bad_close
     valid = ~bad
 
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         px = impulse_from_momentum(m1, V1x, v1x)                              # Eq. (8), (A3)
         py = impulse_from_momentum(m1, V1y, v1y)                              # Eq. (10), (A4)
         pn, pt = to_nt(px, py, gam)                                           # Eq. (A5)-(A6)
@@ -378,7 +378,36 @@ def colm(*, drag_factor, approach_angle, mass=None, weight=None, rest=None, rest
         pd1, pd2 = pdof(h1, alpha), pdof(h2, alpha + 180.0)
         amplification = 1.0 / np.abs(sin_rel)
 
-    checks = [
+    with np.errstate(all="ignore"):
+        checks = _colm_checks(e, mu, mu_c, loss, t0, v_rn, system, amplification, parallel, th1, th2,
+                              v1, v2, rot1, rot2)
+    warnings, flags = ck.collect(checks, valid)
+
+    nan = lambda x: scalarize(with_nan(x, bad))  # noqa: E731
+    nan2 = lambda a, b: with_nan(stack2(a, b), bad)  # noqa: E731
+    nanv = lambda *c: with_nan(vec2(*c), bad)  # noqa: E731
+    return COLMResult(
+        system=system, mass=stack2(m1, m2), gravity=scalarize(g), crush_angle=scalarize(gam),
+        drag_factor=stack2(f1, f2),
+        travel_distance=stack2(d1, d2), departure_angle=stack2(phi1, phi2),
+        separation_speed=stack2(V1, V2), separation_velocity=vec2(V1x, V1y, V2x, V2y),
+        approach_angle=stack2(th1, th2), heading=stack2(h1, h2),
+        determinant=scalarize(det), momentum=stack2(m1 * V1x + m2 * V2x, m1 * V1y + m2 * V2y),
+        impact_speed=nan2(v1, v2), impact_velocity=nanv(v1x, v1y, v2x, v2y),
+        impact_velocity_nt=nanv(v1n, v1t, v2n, v2t), separation_velocity_nt=vec2(V1n, V1t, V2n, V2t),
+        closing_velocity=nan2(v_rn, v_rt),
+        restitution=nan(e), impulse_ratio=nan(mu), velocity_ratio=nan(r), reduced_mass=scalarize(mbar),
+        critical_impulse_ratio=nan(mu_c),
+        impulse=Impulse(nan(px), nan(py), nan(pn), nan(pt), nan(pmag), nan(alpha)),
+        energy=Energy(nan(t0), scalarize(t1), nan(loss), nan(pct), loss_eq12=nan(loss12)),
+        delta_v=nan2(dv1, dv2), pdof=nan2(pd1, pd2),
+        edr_delta_v=nan2(edr_delta_v(dv1, pd1), edr_delta_v(dv2, pd2)),
+        valid=scalarize(valid), warnings=warnings, flags=flags,
+    )
+
+
+def _colm_checks(e, mu, mu_c, loss, t0, v_rn, system, amplification, parallel, th1, th2, v1, v2, rot1, rot2):
+    return [
         Check("negative_restitution", e < -ck.RESTITUTION_TOLERANCE,
               lambda i: (f"e = {ck.at(e, i):.3f} is negative: the vehicles would have passed through each "
                          "other, which is physically impossible. Check the assumptions: locked wheels from "
@@ -408,29 +437,6 @@ def colm(*, drag_factor, approach_angle, mass=None, weight=None, rest=None, rest
                          "use planar impact mechanics (PIM) and compare."),
               "significant rotation that COLM ignores."),
     ]
-    warnings, flags = ck.collect(checks, valid)
-
-    nan = lambda x: scalarize(with_nan(x, bad))  # noqa: E731
-    nan2 = lambda a, b: with_nan(stack2(a, b), bad)  # noqa: E731
-    nanv = lambda *c: with_nan(vec2(*c), bad)  # noqa: E731
-    return COLMResult(
-        system=system, mass=stack2(m1, m2), gravity=scalarize(g), crush_angle=scalarize(gam),
-        drag_factor=stack2(f1, f2),
-        travel_distance=stack2(d1, d2), departure_angle=stack2(phi1, phi2),
-        separation_speed=stack2(V1, V2), separation_velocity=vec2(V1x, V1y, V2x, V2y),
-        approach_angle=stack2(th1, th2), heading=stack2(h1, h2),
-        determinant=scalarize(det), momentum=stack2(m1 * V1x + m2 * V2x, m1 * V1y + m2 * V2y),
-        impact_speed=nan2(v1, v2), impact_velocity=nanv(v1x, v1y, v2x, v2y),
-        impact_velocity_nt=nanv(v1n, v1t, v2n, v2t), separation_velocity_nt=vec2(V1n, V1t, V2n, V2t),
-        closing_velocity=nan2(v_rn, v_rt),
-        restitution=nan(e), impulse_ratio=nan(mu), velocity_ratio=nan(r), reduced_mass=scalarize(mbar),
-        critical_impulse_ratio=nan(mu_c),
-        impulse=Impulse(nan(px), nan(py), nan(pn), nan(pt), nan(pmag), nan(alpha)),
-        energy=Energy(nan(t0), scalarize(t1), nan(loss), nan(pct), loss_eq12=nan(loss12)),
-        delta_v=nan2(dv1, dv2), pdof=nan2(pd1, pd2),
-        edr_delta_v=nan2(edr_delta_v(dv1, pd1), edr_delta_v(dv2, pd2)),
-        valid=scalarize(valid), warnings=warnings, flags=flags,
-    )
 
 
 def _from_parallel(delta):
@@ -485,14 +491,15 @@ def impact(*, velocity, restitution, mass=None, weight=None, impulse_ratio=None,
     if impulse_ratio is not None and impulse_ratio_pct is not None:
         raise ValueError("impulse_ratio: give impulse_ratio or impulse_ratio_pct, not both")
 
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         v1n, v1t = to_nt(v1x, v1y, gam)
         v2n, v2t = to_nt(v2x, v2y, gam)
         v_rn, v_rt = v2n - v1n, v2t - v1t
         r = v_rt / v_rn
         mu_c = critical_point_mass_ratio(r, e)
-    bad = ck.resolve_invalid(invalid, ~(v_rn < 0), "not_closing", closing_message(v_rn, system))
-    with np.errstate(divide="ignore", invalid="ignore"):
+    bad = ck.resolve_invalid(invalid, ck.not_closing(v_rn, v_rt, np.hypot(v1x, v1y), np.hypot(v2x, v2y)),
+                             "not_closing", closing_message(v_rn, system))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         if impulse_ratio is not None:
             mu = number("impulse_ratio", impulse_ratio)
         else:
@@ -510,11 +517,13 @@ def impact(*, velocity, restitution, mass=None, weight=None, impulse_ratio=None,
         t0 = kinetic_energy(m1, v1x, v1y) + kinetic_energy(m2, v2x, v2y)
         t1 = kinetic_energy(m1, V1x, V1y) + kinetic_energy(m2, V2x, V2y)
         loss = t0 - t1
+        pct = 100.0 * loss / t0
         dv1, dv2 = pmag / m1, pmag / m2
         pd1, pd2 = pdof(h1, alpha), pdof(h2, alpha + 180.0)
     valid = ~bad
-    warnings, flags = ck.collect([*ratio_checks(mu, mu_c), energy_gain_check(loss, t0),
-                                  low_speed_check(v_rn, system, "")], valid)
+    with np.errstate(all="ignore"):
+        checks = [*ratio_checks(mu, mu_c), energy_gain_check(loss, t0), low_speed_check(v_rn, system, "")]
+    warnings, flags = ck.collect(checks, valid)
     nan = lambda x: scalarize(with_nan(x, bad))  # noqa: E731
     nan2 = lambda a, b: with_nan(stack2(a, b), bad)  # noqa: E731
     nanv = lambda *c: with_nan(vec2(*c), bad)  # noqa: E731
@@ -527,7 +536,7 @@ def impact(*, velocity, restitution, mass=None, weight=None, impulse_ratio=None,
         velocity=nanv(V1x, V1y, V2x, V2y), velocity_nt=nanv(V1n, V1t, V2n, V2t),
         speed=nan2(np.hypot(V1x, V1y), np.hypot(V2x, V2y)),
         impulse=Impulse(nan(px), nan(py), nan(pn), nan(pt), nan(pmag), nan(alpha)),
-        energy=Energy(scalarize(t0), nan(t1), nan(loss), nan(100.0 * loss / t0)),
+        energy=Energy(scalarize(t0), nan(t1), nan(loss), nan(pct)),
         delta_v=nan2(dv1, dv2), pdof=nan2(pd1, pd2),
         edr_delta_v=nan2(edr_delta_v(dv1, pd1), edr_delta_v(dv2, pd2)),
         valid=scalarize(valid), warnings=warnings, flags=flags,
