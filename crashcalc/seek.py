@@ -136,8 +136,12 @@ def seek(case: dict, vary: str, target: str, value: float, bracket: tuple[float,
         # the range must stay valid for the field
         for b in (lo, hi):
             cs.number(vary, b, low=spec.low, high=spec.high, low_open=spec.low_open, high_open=spec.high_open)
+        where = f"[{lo:.6g}, {hi:.6g}]"
     else:
         lo, hi = search_range(case, vary, spec, current)
+        bounded = spec.low is not None and spec.high is not None
+        where = spec.range_text(case.get("units", "US")) if bounded else f"[{lo:.6g}, {hi:.6g}]"
+        where = where.removeprefix("in ")
     grid = np.linspace(lo, hi, GRID)
     out, ok = _evaluate(case, vary, target, grid)
     resid = out - value
@@ -148,7 +152,7 @@ def seek(case: dict, vary: str, target: str, value: float, bracket: tuple[float,
             span = f"it ranges from {out[ok].min():.6g} to {out[ok].max():.6g} there"
         else:
             span = "no value there gives a valid case"
-        raise ValueError(f"--vary {vary}: no value in [{lo:.6g}, {hi:.6g}] makes {target} = {value:g} ({span})")
+        raise ValueError(f"--vary {vary}: no value in {where} makes {target} = {value:g} ({span})")
     idx = np.flatnonzero(change)
     k = idx[np.argmin(np.abs(0.5 * (grid[idx] + grid[idx + 1]) - current))]
     a, b = grid[k], grid[k + 1]
