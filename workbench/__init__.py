@@ -1,0 +1,1 @@
+"""The crashcalc Streamlit workbench: session state, tables, exports, widgets and diagrams of the pages."""

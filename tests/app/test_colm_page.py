@@ -1,0 +1,154 @@
+"""COLM page (the article's Fig. 3) through AppTest: the sheet's printed values, Example 1's
+negative restitution, goal seek, bounded widgets and refused cases."""
+
+from __future__ import annotations
+
+from tests.app.conftest import (case_of, errors, layout, load_example, mismatches, number, open_page, run,
+                                shown, start, warnings, widget)
+from tests.article import COLM_CONTINUED_TEXT, COLM_EXAMPLE1, FIG3, FIG3_SCI
+from tests.conftest import matches_printed
+
+
+def test_brach2007_fig3_every_printed_value_on_the_page():
+    at = start()                                   # default: Example 1 continued on the COLM page
+    assert at.title[0].value == "Point mass (COLM)"
+    tables = layout(at, "colm")
+    expected = {**FIG3, **FIG3_SCI, **{k: COLM_CONTINUED_TEXT[k] for k in ("pdof.0", "pdof.1", "impulse.direction")}}
+    assert not mismatches(at, tables, expected)
+    assert not errors(at)
+
+
+def test_brach2007_fig3_headline_values():
+    at = start()
+    tables = layout(at, "colm")
+    for path, text in {"separation_speed.0": "49.25", "separation_speed.1": "46.58",
+                       "impact_speed.0": "61.89", "impact_speed_mph.0": "42.2",
+                       "impact_speed.1": "73.13", "impact_speed_mph.1": "49.9",
+                       "restitution": "0.00", "impulse_ratio": "-1.24", "critical_impulse_ratio": "-1.18",
+                       "energy.initial": "356,608.0", "energy.final": "178,542.4", "energy.loss": "178,065.6",
+                       "energy.loss_pct": "49.9", "departure_angle.0": "51.1", "departure_angle.1": "48.4",
+                       "delta_v.0": "49.25", "pdof.0": "51.1", "pdof.1": "-38.9"}.items():
+        assert shown(at, tables, path) == text, path
+    # e is -4.5e-05 here: shown as 0.00, never -0.00
+    assert all("-0.00" not in str(t.value.to_numpy()) for t in at.table)
+
+
+def test_brach2007_example1_negative_restitution_warned():
+    at = load_example(start(), "Example 1")
+    tables = layout(at, "colm")
+    for path in ("impact_speed.0", "impact_speed.1", "separation_speed.0", "travel_distance.0"):
+        assert matches_printed(number(shown(at, tables, path)), COLM_EXAMPLE1[path]), path
+    assert shown(at, tables, "restitution") == "-0.05"
+    assert any(w.startswith("**Negative restitution.**") and "e = -0.054" in w for w in warnings(at))
+    assert any("Loaded Example 1" in s.value for s in at.success)
+
+
+def test_brach2007_goal_seek_f1_for_zero_restitution():
+    at = load_example(start(), "Example 1")
+    assert at.selectbox(key="seek_vary").value == "vehicles.0.drag_factor"
+    assert at.selectbox(key="seek_target").value == "restitution"
+    at.button(key="seek_solve").click()
+    run(at)
+    f1 = widget(at, "colm", "vehicles.0.drag_factor").value
+    assert round(f1, 3) == 0.564
+    assert case_of(at, "colm")["vehicles"][0]["drag_factor"] == f1
+    assert shown(at, layout(at, "colm"), "restitution") == "0.00"
+    assert not any("Negative restitution" in w for w in warnings(at))
+    msg = [s.value for s in at.success if "Goal seek" in s.value]
+    assert msg and "0.56391" in msg[0]
+
+
+def test_goal_seek_without_solution_is_an_error_message():
+    at = start()
+    at.number_input(key="seek_value").set_value(5.0)        # e = 5 is out of reach
+    at.button(key="seek_solve").click()
+    run(at)
+    assert any("Goal seek found no solution" in e and "restitution = 5" in e for e in errors(at))
+    assert round(widget(at, "colm", "vehicles.0.drag_factor").value, 7) == 0.5640148   # input unchanged
+
+
+def test_parallel_approach_directions_show_crashcalc_error():
+    at = start()
+    widget(at, "colm", "vehicles.1.approach_angle").set_value(0.0)
+    run(at)
+    assert any("parallel" in e and "approach_angle" in e for e in errors(at))
+    assert not at.table                                      # a refused case shows no table of NaN
+
+
+def test_widgets_bounded_by_the_field_ranges():
+    at = start()
+    f = widget(at, "colm", "vehicles.0.drag_factor")
+    assert (f.min, f.max) == (0.001, 2.0)                    # (0, 2] with a small positive minimum
+    w = widget(at, "colm", "vehicles.0.weight")
+    assert w.min == 1.0 and w.max is None
+    assert widget(at, "colm", "crush_angle").min is None     # angles are unbounded
+    assert "(0, 2]" in f.help
+
+
+def test_rest_as_distance_and_direction_keeps_the_physics():
+    at = start()
+    before = [t.value for t in at.table]
+    at.radio(key=f"c{at.session_state['gen']}:colm:rest").set_value("polar")
+    run(at)
+    assert round(widget(at, "colm", "vehicles.0.rest_distance").value, 2) == 66.84
+    assert round(widget(at, "colm", "vehicles.1.departure_angle").value, 1) == 48.4
+    after = [t.value for t in at.table]
+    assert len(before) == len(after) and all(a.equals(b) for a, b in zip(after, before))
+
+
+def test_mass_instead_of_weight_keeps_the_physics():
+    at = start()
+    before = [t.value for t in at.table]
+    at.radio(key=f"c{at.session_state['gen']}:colm:size").set_value("mass")
+    run(at)
+    assert round(widget(at, "colm", "vehicles.0.mass").value, 2) == 77.70
+    assert all(a.equals(b) for a, b in zip([t.value for t in at.table], before))
+
+
+def test_separate_headings_change_the_pdof():
+    at = start()
+    at.radio(key=f"c{at.session_state['gen']}:colm:heading").set_value("given")
+    run(at)
+    widget(at, "colm", "vehicles.0.heading").set_value(10.0)
+    run(at)
+    assert shown(at, layout(at, "colm"), "pdof.0") == "61.1"     # 51.1 + 10 (PDOF is measured from the front)
+
+
+def test_rotation_check_warns():
+    at = start()
+    widget(at, "colm", "vehicles.0.rotation").set_value(90.0)
+    run(at)
+    assert any(w.startswith("**Significant rotation.**") for w in warnings(at))
+
+
+def test_colm_page_diagrams_and_downloads():
+    at = start()
+    labels = [b.label for b in at.get("download_button")]
+    for text in ("PNG: Impulse and PDOF", "PNG: Velocities before and after", "PNG: Momentum diagram",
+                 "Excel workbook (all tables)", "CSV: Coefficients"):
+        assert text in labels
+    assert len(at.get("image")) == 3
+
+
+def test_colm_page_survives_switching_pages():
+    at = start()
+    widget(at, "colm", "vehicles.0.drag_factor").set_value(0.7)
+    run(at)
+    at = open_page(open_page(at, "pages/pim.py"), "pages/colm.py")
+    assert widget(at, "colm", "vehicles.0.drag_factor").value == 0.7
+    assert shown(at, layout(at, "colm"), "restitution") == "-0.05"
+
+
+def test_diagrams_can_be_switched_off_and_stay_off():
+    at = start()
+    at.toggle(key="diagrams_toggle:colm").set_value(False)
+    run(at)
+    assert not at.get("image") and at.table
+    at = open_page(at, "pages/compare.py")
+    assert at.toggle(key="diagrams_toggle:compare").value is False
+    assert not at.get("image") and at.table
+    at.toggle(key="diagrams_toggle:compare").set_value(True)
+    run(at)
+    assert len(at.get("image")) == 4
+    at = open_page(at, "pages/pim.py")
+    assert len(at.get("image")) == 3

@@ -1,0 +1,119 @@
+"""Compare page (the article's Table 1) through AppTest."""
+
+from __future__ import annotations
+
+import pytest
+
+from crashcalc import case as cs
+from tests.app.conftest import errors, load_example, number, run, start, warnings, widget
+from tests.article import TABLE1
+from tests.conftest import EXAMPLES, matches_printed
+from workbench import sheets
+
+COLM_COL, PIM_COL = sheets.COMPARE_COLUMNS[:2]
+
+
+def shown_table1(at):
+    """The displayed Table 1 (a frame of the shown strings)."""
+    hits = [t.value for t in at.table if list(t.value.columns) == ["Quantity", *sheets.COMPARE_COLUMNS, "Unit"]]
+    assert len(hits) == 1
+    return hits[0].reset_index(drop=True)
+
+
+def cell(frame, path: str, column: str) -> str:
+    for k, (_, _, cpath, ppath, _) in enumerate(sheets.COMPARE_ROWS):
+        if (cpath if column == COLM_COL else ppath) == path:
+            return str(frame.loc[k, column])
+    raise KeyError(path)
+
+
+def set_mode(at, mode: str):
+    at.radio(key="compare_mode_radio").set_value(mode)
+    return run(at)
+
+
+@pytest.mark.parametrize("example, pim_column", [("Example 1 continued", "pim1"), ("Example 2", "pim2")])
+def test_brach2007_table1_with_the_sheets_inputs(example, pim_column):
+    """'As entered on the PIM sheet' reproduces Table 1 (its PIM columns used v2 = 73.14, m = 77.71)."""
+    at = set_mode(load_example(start("pages/compare.py"), example), "sheet")
+    frame = shown_table1(at)
+    bad = []
+    for column, printed in ((COLM_COL, TABLE1["colm"]), (PIM_COL, TABLE1[pim_column])):
+        for path, text in printed.items():
+            got = cell(frame, path, column)
+            if not matches_printed(number(got), text):
+                bad.append(f"{column} {path}: page shows {got}, Table 1 prints {text}")
+    assert not bad
+    assert frame.loc[4, COLM_COL] == "\u2014" and frame.loc[5, COLM_COL] == "\u2014"   # COLM has no yaw rate
+    assert not errors(at)
+
+
+def test_table1_from_the_colm_solution_is_the_compare_case():
+    """Default mode: PIM starts from the COLM impact velocities (method "compare"), as
+    examples/compare_example1.json does."""
+    at = start("pages/compare.py")
+    assert at.radio(key="compare_mode_radio").value == "colm"
+    res = cs.run(cs.prepare(cs.load(EXAMPLES / "compare_example1.json")))
+    expected = sheets.compare_table(res["colm"], res["pim"]).display()
+    assert shown_table1(at).equals(expected)
+    # and it is close to Table 1 (which started PIM from 61.90 / 73.14 ft/s with m = 77.71)
+    frame = shown_table1(at)
+    assert abs(number(cell(frame, "yaw_rate.0", PIM_COL)) - 304.5) < 0.15
+    assert any(w.startswith("**PIM: Significant rotation.**") for w in warnings(at))
+    assert any(w.startswith("**COLM: Impulse ratio beyond critical.**") for w in warnings(at))
+
+
+def test_example2_from_the_colm_solution_matches_compare_example2():
+    at = load_example(start("pages/compare.py"), "Example 2")
+    res = cs.run(cs.prepare(cs.load(EXAMPLES / "compare_example2.json")))
+    assert shown_table1(at).equals(sheets.compare_table(res["colm"], res["pim"]).display())
+
+
+def test_compare_mode_is_kept_across_pages():
+    at = set_mode(start("pages/compare.py"), "sheet")
+    at.switch_page("pages/pim.py")
+    run(at)
+    at.switch_page("pages/compare.py")
+    run(at)
+    assert at.radio(key="compare_mode_radio").value == "sheet"
+
+
+def test_compare_page_follows_edits_on_the_pim_sheet():
+    at = start("pages/pim.py")
+    widget(at, "pim", "vehicles.1.impact_angle").set_value(159.4)
+    widget(at, "pim", "vehicles.1.impact_distance").set_value(6.9)
+    run(at)
+    at.switch_page("pages/compare.py")
+    run(at)
+    res = cs.run(cs.prepare(cs.load(EXAMPLES / "compare_example2.json")))
+    assert shown_table1(at).equals(sheets.compare_table(res["colm"], res["pim"]).display())
+
+
+def test_compare_page_refused_case_is_an_error():
+    at = start("pages/pim.py")
+    widget(at, "pim", "crush_angle").set_value(180.0)
+    run(at)
+    at.switch_page("pages/compare.py")
+    run(at)
+    assert any("cannot be solved" in e for e in errors(at))
+    assert not at.table
+
+
+def test_compare_page_diagrams_and_downloads():
+    at = start("pages/compare.py")
+    labels = [b.label for b in at.get("download_button")]
+    for text in ("PNG: Impulses and PDOF: COLM and PIM", "PNG: Collision configuration (PIM)",
+                 "PNG: Velocities, COLM", "PNG: Velocities, PIM", "Excel workbook (all tables)",
+                 "CSV: Table 1 COLM vs PIM", "Download the compare case (JSON)"):
+        assert text in labels
+    assert len(at.get("image")) == 4
+
+
+def test_different_crush_angles_are_explained():
+    at = start("pages/pim.py")
+    widget(at, "pim", "crush_angle").set_value(10.0)
+    run(at)
+    at.switch_page("pages/compare.py")
+    run(at)
+    assert any("different crush angles" in i.value and "PIM \u0393 = 10" in i.value for i in at.info)
+    assert not errors(at)

@@ -1,0 +1,460 @@
+"""Worksheet results as pandas tables, grouped and rounded like the article's sheets.
+
+Every number comes from a crashcalc result (through
+:func:`crashcalc.case.result_dict`); this module only picks, labels and
+formats. A :class:`Table` keeps full-precision values (for CSV and Excel) and
+knows how each cell is shown on the page, at the precision the article's
+sheets print it (Fig. 3 for COLM, Figs. 8 and 10 for PIM, Table 1 for the
+comparison). Each cell remembers the result path it came from, so a test can
+find the cell showing, say, ``impact_speed.0``.
+
+No Streamlit here: the pages call :func:`colm_tables`, :func:`pim_tables` and
+:func:`compare_table` and show ``table.display()``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from crashcalc import case as cs
+from crashcalc.geometry import wrap180
+from crashcalc.units import DISPLAY_SUFFIX, label
+
+#: Relative difference between COLM and PIM beyond which the compare table highlights a row.
+HIGHLIGHT_RELATIVE = 0.10
+#: For angles (PDOF) the difference is highlighted beyond this many degrees instead.
+HIGHLIGHT_DEGREES = 10.0
+#: Background of a highlighted cell (a light amber that keeps black text readable).
+HIGHLIGHT_CSS = "background-color: #ffe3a3"
+
+DASH = "\u2014"   # shown where a method has no such quantity (COLM has no yaw rate)
+
+
+# ---------------------------------------------------------------- formatting --
+
+@dataclass(frozen=True)
+class Fmt:
+    """How a number is shown: decimals, thousands separators, scientific notation."""
+
+    decimals: int = 2
+    thousands: bool = False
+    sci: bool = False
+
+    def __call__(self, value) -> str:
+        return format_number(value, self)
+
+
+def format_number(value, fmt: Fmt) -> str:
+    """``value`` as the sheet shows it; "" for no value, never "-0.00", never "nan".
+
+    >>> format_number(-4.5e-05, Fmt(2)), format_number(356608.006, Fmt(1, thousands=True))
+    ('0.00', '356,608.0')
+    >>> format_number(6037.66, Fmt(2, sci=True)), format_number(None, Fmt(2))
+    ('6.04E+03', '')
+    """
+    if value is None:
+        return ""
+    x = float(value)
+    if not math.isfinite(x):
+        return "n/a"
+    if fmt.sci:
+        text = f"{x:.{fmt.decimals}E}"
+        mantissa = text.split("E")[0]
+    else:
+        text = f"{x:,.{fmt.decimals}f}" if fmt.thousands else f"{x:.{fmt.decimals}f}"
+        mantissa = text
+    if text.startswith("-") and not any(c in "123456789" for c in mantissa):
+        text = text[1:]     # -0.00 -> 0.00
+    return text
+
+
+F0, F1, F2, F3 = Fmt(0), Fmt(1), Fmt(2), Fmt(3)
+E1 = Fmt(1, thousands=True)          # energies: 356,608.0
+E0 = Fmt(0, thousands=True)          # Table 1 energies: 178,066
+SCI = Fmt(2, sci=True)               # Fig. 3 det, R1, R2: 6.04E+03
+
+
+# -------------------------------------------------------------------- tables --
+
+@dataclass(frozen=True)
+class Row:
+    """One quantity: a label, its unit, one value per value column and how each is shown."""
+
+    label: str
+    unit: str
+    values: tuple
+    fmts: tuple
+    paths: tuple
+
+    def texts(self) -> list[str]:
+        return [format_number(v, f) for v, f in zip(self.values, self.fmts)]
+
+
+@dataclass(frozen=True)
+class Table:
+    """A group of results as one of the article's sheets lays them out."""
+
+    key: str
+    title: str
+    columns: tuple          # headers of the value columns
+    rows: tuple             # Row, ...
+    caption: str = ""
+
+    def frame(self) -> pd.DataFrame:
+        """Full-precision values (empty cells are NaN): Quantity, Unit, value columns."""
+        data = [[r.label, r.unit, *[np.nan if v is None else float(v) for v in r.values]] for r in self.rows]
+        return pd.DataFrame(data, columns=["Quantity", "Unit", *self.columns])
+
+    def display(self) -> pd.DataFrame:
+        """What the page shows: every value as text at the sheet's precision."""
+        data = [[r.label, *r.texts(), r.unit] for r in self.rows]
+        return pd.DataFrame(data, columns=["Quantity", *self.columns, "Unit"])
+
+    def to_csv(self) -> str:
+        """CSV with full-precision numbers (Python's shortest round-trip repr)."""
+        return self.frame().to_csv(index=False, float_format=lambda x: repr(float(x)))
+
+    def locate(self, path: str, column: str | None = None) -> tuple[int, str] | None:
+        """(row index, column header) of the cell showing result ``path`` (in ``column`` if given)."""
+        for k, r in enumerate(self.rows):
+            for col, p in zip(self.columns, r.paths):
+                if p == path and column in (None, col):
+                    return k, col
+        return None
+
+    def text(self, path: str, column: str | None = None) -> str:
+        """Displayed text of the cell showing result ``path`` (KeyError if none)."""
+        where = self.locate(path, column)
+        if where is None:
+            raise KeyError(path)
+        k, col = where
+        return str(self.display().loc[k, col])
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A row to build: label, unit kind, result path per value column, format per column."""
+
+    label: str
+    kind: str
+    paths: tuple
+    fmts: tuple
+
+
+def veh(label_: str, kind: str, path: str, fmt: Fmt) -> Spec:
+    """A per-vehicle row; ``path`` holds ``{i}`` for the vehicle index."""
+    return Spec(label_, kind, (path.format(i=0, disp="{disp}"), path.format(i=1, disp="{disp}")), (fmt, fmt))
+
+
+def one(label_: str, kind: str, path: str, fmt: Fmt) -> Spec:
+    """A row with one value (a system or impact quantity)."""
+    return Spec(label_, kind, (path,), (fmt,))
+
+
+def unit_text(kind: str, system: str) -> str:
+    """Unit label of a kind, with a few composites the sheets need."""
+    if kind in ("", "dimensionless"):
+        return ""
+    if kind == "length^2":
+        return label("length", system) + "\u00b2"
+    if kind == "mass^2":
+        return f"({label('mass', system)})\u00b2"
+    if kind == "momentum":
+        return label("impulse", system)
+    return label(kind, system)
+
+
+def _value(report: dict, path: str):
+    v = cs.get_path(report, path)
+    return float(np.asarray(v, dtype=float))
+
+
+def build(key: str, title: str, columns, specs, report: dict, system: str, caption: str = "") -> Table:
+    """Evaluate row specs against a result report (``crashcalc.case.result_dict``)."""
+    suffix = DISPLAY_SUFFIX[system]
+    rows = []
+    for s in specs:
+        paths = tuple(None if p is None else p.replace("{disp}", suffix) for p in s.paths)
+        values = tuple(None if p is None else _value(report, p) for p in paths)
+        rows.append(Row(s.label, unit_text(s.kind, system), values, s.fmts, paths))
+    return Table(key, title, tuple(columns), tuple(rows), caption)
+
+
+def vehicle_names(case: dict) -> tuple[str, str]:
+    """Column headers for the two vehicles: their ``name`` fields, else Veh 1 / Veh 2."""
+    names = []
+    for i, v in enumerate(case.get("vehicles", [{}, {}])[:2]):
+        n = str(v.get("name") or "").strip() if isinstance(v, dict) else ""
+        names.append(n or f"Veh {i + 1}")
+    if names[0] == names[1]:
+        names = [f"Veh {i + 1}: {n}" if n != f"Veh {i + 1}" else n for i, n in enumerate(names)]
+        if names[0] == names[1]:
+            names = ["Veh 1", "Veh 2"]
+    return names[0], names[1]
+
+
+def report_of(result, system: str) -> dict:
+    """The result as a dict of numpy values with display speeds (crashcalc's report layout)."""
+    return cs.result_dict(result, system)
+
+
+# ------------------------------------------------------------------ COLM sheet --
+
+def colm_tables(result, case: dict) -> list[Table]:
+    """The COLM sheet (Fig. 3) as tables, in the sheet's order and precision."""
+    system = result.system
+    rep = report_of(result, system)
+    names = vehicle_names(case)
+    speed_disp = label("speed_display", system)
+    gamma = format_number(_value(rep, "crush_angle"), F1)
+    return [
+        build("post_impact", "Post-impact: separation to rest", names, [
+            veh("Drag factor f", "", "drag_factor.{i}", F2),
+            veh("Travel to rest d", "length", "travel_distance.{i}", F2),
+            veh("Separation speed V", "speed", "separation_speed.{i}", F2),
+            veh("Separation speed V", "speed_display", "separation_speed{disp}.{i}", F2),
+            veh("Departure angle \u03c6", "angle", "departure_angle.{i}", F1),
+            veh("Separation velocity Vx", "speed", "separation_velocity.{i}.0", F2),
+            veh("Separation velocity Vy", "speed", "separation_velocity.{i}.1", F2),
+        ], rep, system, "Skid to stop, Eq. 1-4: V = \u221a(2 g f d); \u03c6 is the direction of the travel to rest."),
+        build("pre_impact", "Pre-impact: at the start of contact", names, [
+            veh("Impact speed v", "speed", "impact_speed.{i}", F2),
+            veh("Impact speed v", "speed_display", "impact_speed{disp}.{i}", F1),
+            veh("Approach angle \u03b8", "angle", "approach_angle.{i}", F1),
+            veh("Impact velocity vx", "speed", "impact_velocity.{i}.0", F2),
+            veh("Impact velocity vy", "speed", "impact_velocity.{i}.1", F2),
+        ], rep, system, "Conservation of linear momentum, Eq. 5-6 solved as Eq. A1-A2."),
+        build("n_t", f"n-t components for \u0393 = {gamma}\u00b0", names, [
+            veh("vn (pre-impact)", "speed", "impact_velocity_nt.{i}.0", F2),
+            veh("vt (pre-impact)", "speed", "impact_velocity_nt.{i}.1", F2),
+            veh("Vn (post-impact)", "speed", "separation_velocity_nt.{i}.0", F2),
+            veh("Vt (post-impact)", "speed", "separation_velocity_nt.{i}.1", F2),
+        ], rep, system, "Eq. A8-A15: n is normal to the crush plane, from vehicle 1 into vehicle 2."),
+        build("coefficients", "Impact coefficients", ("Value",), [
+            one("Coefficient of restitution e", "", "restitution", F2),
+            one("Impulse ratio \u03bc = Pt/Pn", "", "impulse_ratio", F2),
+            one("Critical impulse ratio \u03bcc = r/(1+e)", "", "critical_impulse_ratio", F2),
+            one("Velocity ratio r = vrt/vrn", "", "velocity_ratio", F3),
+            one("Closing velocity vrn = v2n \u2212 v1n", "speed", "closing_velocity.0", F2),
+            one("Tangential relative velocity vrt = v2t \u2212 v1t", "speed", "closing_velocity.1", F2),
+            one("Crush angle \u0393", "angle", "crush_angle", F1),
+        ], rep, system, "Eq. 7, 14, 15. A realistic collision has 0 \u2264 e \u2264 1 and |\u03bc| \u2264 |\u03bcc|."),
+        build("energy", "System kinetic energy", ("Value",), [
+            one("Initial", "energy", "energy.initial", E1),
+            one("Final", "energy", "energy.final", E1),
+            one("Loss", "energy", "energy.loss", E1),
+            one("Loss, % of initial", "percent", "energy.loss_pct", F1),
+            one("Loss by Eq. 12 (cross-check)", "energy", "energy.loss_eq12", E1),
+        ], rep, system, "Loss = initial \u2212 final kinetic energy; Eq. 12 (A7) computes it from e, \u03bc and r."),
+        build("impulse", "Impulse on vehicle 1 (vehicle 2 receives the opposite)", ("Value",), [
+            one("Px", "impulse", "impulse.x", F1),
+            one("Py", "impulse", "impulse.y", F1),
+            one("Pn", "impulse", "impulse.n", F1),
+            one("Pt", "impulse", "impulse.t", F1),
+            one("P (magnitude)", "impulse", "impulse.magnitude", F1),
+            one("Direction \u03b1 of P", "angle", "impulse.direction", F1),
+        ], rep, system, "Eq. 8-11, A3-A6, 16-17."),
+        build("delta_v", "Velocity change, PDOF and EDR", names, [
+            veh("\u0394V", "speed", "delta_v.{i}", F2),
+            veh("\u0394V", "speed_display", "delta_v{disp}.{i}", F1),
+            veh("Heading (for PDOF)", "angle", "heading.{i}", F1),
+            veh("PDOF (clockwise from the front)", "angle", "pdof.{i}", F1),
+            veh("EDR \u0394V = \u0394V cos(PDOF)", "speed", "edr_delta_v.{i}", F2),
+            veh("EDR \u0394V", "speed_display", "edr_delta_v{disp}.{i}", F1),
+        ], rep, system, f"Speeds also in {speed_disp}. EDR \u0394V is Eq. 33: the component along the heading."),
+        build("intermediate", "Intermediate values", ("Value",), [
+            one("Mass m1", "mass", "mass.0", F2),
+            one("Mass m2", "mass", "mass.1", F2),
+            one("Gravity g", "acceleration", "gravity", F2),
+            one("Reduced mass m\u0304 = m1 m2/(m1 + m2)", "mass", "reduced_mass", F3),
+            one("det = m1 m2 sin(\u03b82 \u2212 \u03b81)", "mass^2", "determinant", SCI),
+            one("R1 = system momentum, x", "momentum", "momentum.0", SCI),
+            one("R2 = system momentum, y", "momentum", "momentum.1", SCI),
+        ], rep, system, "Appendix A: det is the denominator of Eq. A1-A2."),
+    ]
+
+
+# ------------------------------------------------------------------- PIM sheet --
+
+ENERGY_CAPTION = (
+    "Loss = initial \u2212 final kinetic energy (translation and yaw). It splits into the work of the "
+    "normal impulse at C (crush) and of the tangential impulse (sliding, shearing), computed for an "
+    "impulse that grows in the fixed ratio \u03bc, as the article's sheets do. The range columns bound "
+    "that split over every impulse history in which neither impulse component reverses; the total "
+    "does not depend on the history. Yaw energy after impact is the rotational part of the final energy, "
+    "which a point-mass (COLM) analysis leaves out."
+)
+
+
+def pim_tables(result, case: dict) -> list[Table]:
+    """The PIM sheets (Figs. 8 and 10) as tables, in the sheets' order and precision."""
+    system = result.system
+    rep = report_of(result, system)
+    names = vehicle_names(case)
+    lever = [one(f"d{k}", "length", f"lever_arms.{k}", F3) for k in "abcdef"]
+    return [
+        build("constants", "Constants of the impact", ("Value",), [
+            one("Reduced mass m\u0304", "mass", "reduced_mass", F3),
+            one("k1\u00b2 = I1/m1", "length^2", "radius_of_gyration_squared.0", F3),
+            one("k2\u00b2 = I2/m2", "length^2", "radius_of_gyration_squared.1", F3),
+            one("q", "", "q", F3),
+            one("vrn (normal closing velocity at C)", "speed", "closing_velocity.0", F3),
+            one("vrt (tangential relative velocity at C)", "speed", "closing_velocity.1", F3),
+            one("r = vrt/vrn", "", "velocity_ratio", F3),
+            *lever,
+            one("A", "", "A", F3),
+            one("B", "", "B", F3),
+            one("C", "", "C", F3),
+            one("D = 1 + C", "", "D", F3),
+            one("Coefficient of restitution e", "", "restitution", F3),
+            one("Critical impulse ratio \u03bc0", "", "critical_impulse_ratio", F3),
+            one("\u03bc as % of \u03bc0", "percent", "impulse_ratio_pct", F1),
+            one("Impulse ratio \u03bc", "", "impulse_ratio", F3),
+            one("Crush angle \u0393", "angle", "crush_angle", F3),
+        ], rep, system, "Appendix B. da, db locate C from CG2 and dc, dd from C to CG1 in n-t; "
+                        "de = dc \u2212 \u03bc dd, df = da \u2212 \u03bc db."),
+        build("initial", "Initial velocity", names, _velocity_specs("initial_velocity", "initial_yaw_rate",
+                                                                   "initial_speed", "initial_velocity_nt",
+                                                                   "initial_velocity_c_nt", lower=True),
+              rep, system, "vC: velocity of the impact center C as a point of each vehicle."),
+        build("final", "Final velocity", names, _velocity_specs("velocity", "yaw_rate", "speed", "velocity_nt",
+                                                               "velocity_c_nt", lower=False),
+              rep, system, "Eq. 26-31. With e = 0 the normal velocities of C end equal; with \u03bc = \u03bc0 "
+                           "the tangential ones too."),
+        build("speeds", "Speeds, velocity change, PDOF and EDR", names, [
+            veh("Initial speed", "speed_display", "initial_speed{disp}.{i}", F1),
+            veh("Final speed", "speed_display", "speed{disp}.{i}", F1),
+            veh("\u0394V", "speed_display", "delta_v{disp}.{i}", F1),
+            veh("\u0394V", "speed", "delta_v.{i}", F1),
+            veh("PDOF (clockwise from the front)", "angle", "pdof.{i}", F1),
+            veh("EDR \u0394V = \u0394V cos(PDOF)", "speed", "edr_delta_v.{i}", F1),
+            veh("EDR \u0394V", "speed_display", "edr_delta_v{disp}.{i}", F1),
+        ], rep, system, "EDR \u0394V is Eq. 33: the component of \u0394V along the vehicle's heading."),
+        build("energy", "System kinetic energy", ("Value", "% of initial", "Range from", "Range to"), [
+            Spec("Initial", "energy", ("energy.initial", None, None, None), (E1, F1, E1, E1)),
+            Spec("Final", "energy", ("energy.final", None, None, None), (E1, F1, E1, E1)),
+            Spec("Loss (total)", "energy", ("energy.loss", "energy.loss_pct", None, None), (E1, F1, E1, E1)),
+            Spec("Normal (crush) part of the loss", "energy",
+                 ("energy.normal", "energy.normal_pct", "energy.normal_range.0", "energy.normal_range.1"),
+                 (E1, F1, E1, E1)),
+            Spec("Tangential part of the loss", "energy",
+                 ("energy.tangential", "energy.tangential_pct", "energy.tangential_range.0",
+                  "energy.tangential_range.1"), (E1, F1, E1, E1)),
+            Spec("Yaw energy after impact", "energy", ("energy.rotational_final", None, None, None),
+                 (E1, F1, E1, E1)),
+        ], rep, system, ENERGY_CAPTION),
+        build("impulse", "Impulse on vehicle 1 (vehicle 2 receives the opposite)", ("Value",), [
+            one("Px", "impulse", "impulse.x", F1),
+            one("Py", "impulse", "impulse.y", F1),
+            one("P (magnitude)", "impulse", "impulse.magnitude", F1),
+            one("Pn", "impulse", "impulse.n", F1),
+            one("Pt = \u03bc Pn", "impulse", "impulse.t", F1),
+            one("Direction \u03b1 of P", "angle", "impulse.direction", F1),
+        ], rep, system, "Pn = m\u0304 (1 + e) vrn q, Pt = \u03bc Pn."),
+    ]
+
+
+def _velocity_specs(vel: str, yaw: str, speed: str, nt: str, cnt: str, lower: bool) -> list[Spec]:
+    v, w = ("v", "\u03c9") if lower else ("V", "\u03a9")
+    return [
+        veh(f"{v}x", "speed", vel + ".{i}.0", F2),
+        veh(f"{v}y", "speed", vel + ".{i}.1", F2),
+        veh(f"{w} yaw rate (CCW +)", "yaw_rate", yaw + ".{i}", F2),
+        veh(f"{v} speed", "speed", speed + ".{i}", F2),
+        veh(f"{v}n", "speed", nt + ".{i}.0", F2),
+        veh(f"{v}t", "speed", nt + ".{i}.1", F2),
+        veh(f"{v}Cn at C", "speed", cnt + ".{i}.0", F2),
+        veh(f"{v}Ct at C", "speed", cnt + ".{i}.1", F2),
+    ]
+
+
+# ---------------------------------------------------------------- comparison --
+
+COMPARE_COLUMNS = ("Point mass (COLM)", "Planar impact (PIM)", "Difference (PIM \u2212 COLM)")
+
+# label, unit kind, COLM path (None: COLM has no such quantity), PIM path, format (Table 1's precision)
+COMPARE_ROWS = (
+    ("V1n, final", "speed", "separation_velocity_nt.0.0", "velocity_nt.0.0", F2),
+    ("V1t, final", "speed", "separation_velocity_nt.0.1", "velocity_nt.0.1", F2),
+    ("V2n, final", "speed", "separation_velocity_nt.1.0", "velocity_nt.1.0", F2),
+    ("V2t, final", "speed", "separation_velocity_nt.1.1", "velocity_nt.1.1", F2),
+    ("\u03a91 (final yaw rate)", "yaw_rate", None, "yaw_rate.0", F1),
+    ("\u03a92 (final yaw rate)", "yaw_rate", None, "yaw_rate.1", F1),
+    ("KE loss", "energy", "energy.loss", "energy.loss", E0),
+    ("KE loss, % of initial", "percent", "energy.loss_pct", "energy.loss_pct", F1),
+    ("\u0394V1", "speed", "delta_v.0", "delta_v.0", F1),
+    ("\u0394V2", "speed", "delta_v.1", "delta_v.1", F1),
+    ("Pn", "impulse", "impulse.n", "impulse.n", F0),
+    ("Pt", "impulse", "impulse.t", "impulse.t", F0),
+    ("pdof1", "angle", "pdof.0", "pdof.0", F1),
+    ("pdof2", "angle", "pdof.1", "pdof.1", F1),
+)
+
+
+@dataclass(frozen=True)
+class CompareTable(Table):
+    """Table 1: COLM and PIM side by side, the difference, and which rows differ much."""
+
+    flagged: tuple = ()      # per row: True where the methods differ much or COLM has no such quantity
+
+    def display(self) -> pd.DataFrame:
+        data = []
+        for r in self.rows:
+            texts = r.texts()
+            if r.values[0] is None:
+                texts[0] = DASH
+                texts[2] = DASH
+            data.append([r.label, *texts, r.unit])
+        return pd.DataFrame(data, columns=["Quantity", *self.columns, "Unit"])
+
+    def highlight(self) -> pd.DataFrame:
+        """CSS per displayed cell: the difference column is shaded on flagged rows."""
+        css = pd.DataFrame("", index=range(len(self.rows)), columns=["Quantity", *self.columns, "Unit"])
+        for k, flag in enumerate(self.flagged):
+            if flag:
+                css.loc[k, self.columns[2]] = HIGHLIGHT_CSS
+        return css
+
+    def styled(self):
+        """``display()`` as a pandas Styler with :meth:`highlight` applied."""
+        css = self.highlight()
+        return self.display().style.apply(lambda _: css, axis=None)
+
+
+def differs(colm_value: float, pim_value: float, kind: str) -> tuple[float, bool]:
+    """PIM - COLM (angles wrapped to [-180, 180)) and whether it counts as a large difference."""
+    if kind == "angle":
+        d = float(wrap180(pim_value - colm_value))
+        return d, abs(d) > HIGHLIGHT_DEGREES
+    d = pim_value - colm_value
+    scale = max(abs(colm_value), abs(pim_value))
+    return d, scale > 0 and abs(d) > HIGHLIGHT_RELATIVE * scale
+
+
+def compare_table(colm_result, pim_result) -> CompareTable:
+    """Table 1 of the article: final velocities, yaw rates, energy, delta-V, impulses, PDOF."""
+    system = colm_result.system
+    if pim_result.system != system:
+        raise ValueError("units: the COLM and PIM results must be in the same unit system")
+    crep, prep = report_of(colm_result, system), report_of(pim_result, system)
+    rows, flags = [], []
+    for lab, kind, cpath, ppath, fmt in COMPARE_ROWS:
+        p = _value(prep, ppath)
+        if cpath is None:
+            rows.append(Row(lab, unit_text(kind, system), (None, p, None), (fmt, fmt, fmt),
+                            (None, ppath, None)))
+            flags.append(True)
+            continue
+        c = _value(crep, cpath)
+        d, big = differs(c, p, kind)
+        rows.append(Row(lab, unit_text(kind, system), (c, p, d), (fmt, fmt, fmt), (cpath, ppath, None)))
+        flags.append(big)
+    caption = ("As the article's Table 1. The difference column is shaded where the two methods differ by "
+               f"more than {HIGHLIGHT_RELATIVE:.0%} of the larger value (angles: by more than "
+               f"{HIGHLIGHT_DEGREES:g} deg, wrapped to [-180, 180)), and where point-mass mechanics has no "
+               f"such quantity ({DASH}: COLM ignores yaw).")
+    return CompareTable("table1", "COLM vs PIM (Table 1)", COMPARE_COLUMNS, tuple(rows), caption, tuple(flags))
