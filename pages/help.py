@@ -4,7 +4,9 @@ import streamlit as st
 
 from crashcalc import checks
 from crashcalc.units import label
-from workbench import plots
+from workbench import plots, state
+
+state.require_app()     # a shared link to /help on a fresh server still gets the sidebar and the units
 
 ARTICLE = ("R. Brach, M. Brach, “Analysis of Collisions: Point Mass Mechanics and Planar Impact Mechanics”, "
            "*Collision* 2(1), 2007")

@@ -97,9 +97,8 @@ def test_help_page_departures_and_references(page):
 
 
 def test_help_page_follows_the_workbench_units():
-    at = AppTest.from_file(PAGE, default_timeout=30)
-    at.session_state["units"] = "SI"
-    at.run()
-    assert not at.exception
+    from .conftest import open_page, set_units, start
+    at = set_units(start(), "SI")
+    at = open_page(at, "pages/help.py")
     assert at.segmented_control(key="help_units").value == "SI"
     assert "distance d [m]" in _text(at)
