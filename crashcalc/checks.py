@@ -42,9 +42,10 @@ ROTATION_ENERGY_SHARE = 0.05
 class CollisionError(ValueError):
     """A case that is not a collision the method can describe (raised, never warned)."""
 
-    def __init__(self, code: str, message: str):
+    def __init__(self, code: str, message: str, index: tuple | None = None):
         super().__init__(message)
         self.code = code
+        self.index = index      # the offending case in the broadcast inputs (None for a single case)
 
 
 @dataclass(frozen=True)
@@ -124,5 +125,5 @@ def resolve_invalid(invalid: str, bad: np.ndarray, code: str, message: Callable[
     if invalid == "raise" and bad.any():
         idx = tuple(int(i) for i in np.argwhere(bad)[0]) if bad.ndim else ()
         prefix = f"case {list(idx)}: " if bad.size > 1 else ""
-        raise CollisionError(code, prefix + message(idx))
+        raise CollisionError(code, prefix + message(idx), idx if bad.size > 1 else None)
     return bad

@@ -36,21 +36,43 @@ def wrap180(angle):
 def sind(angle):
     """Sine of an angle in degrees, exactly 0 at multiples of 180 deg.
 
-    >>> float(sind(180.0)), float(sind(90.0))
-    (0.0, 1.0)
+    >>> float(sind(180.0)), float(sind(90.0)), float(sind(-540.0))
+    (0.0, 1.0, 0.0)
     """
-    a = np.remainder(angle, 360.0)
-    return np.where((a == 0.0) | (a == 180.0), 0.0, np.sin(np.deg2rad(a)))
+    a = np.fmod(angle, 360.0)           # fmod is ~6x cheaper than remainder; |a| < 360 is enough here
+    return np.where((a == 0.0) | (np.abs(a) == 180.0), 0.0, np.sin(np.deg2rad(a)))
 
 
 def cosd(angle):
     """Cosine of an angle in degrees, exactly 0 at odd multiples of 90 deg.
 
-    >>> float(cosd(90.0)), float(cosd(180.0))
-    (0.0, -1.0)
+    >>> float(cosd(90.0)), float(cosd(180.0)), float(cosd(-270.0))
+    (0.0, -1.0, 0.0)
     """
-    a = np.remainder(angle, 360.0)
+    a = np.abs(np.fmod(angle, 360.0))
     return np.where((a == 90.0) | (a == 270.0), 0.0, np.cos(np.deg2rad(a)))
+
+
+def nt_axes(gamma):
+    """(cos, sin) of the crush angle, computed once per worksheet call and passed to :func:`nt` / :func:`xy`."""
+    return cosd(gamma), sind(gamma)
+
+
+def nt(ax, ay, cs):
+    """x-y -> n-t components with ``cs = nt_axes(gamma)``."""
+    c, s = cs
+    return ax * c + ay * s, -ax * s + ay * c
+
+
+def xy(an, at, cs):
+    """n-t -> x-y components with ``cs = nt_axes(gamma)``."""
+    c, s = cs
+    return an * c - at * s, an * s + at * c
+
+
+def norm(x, y):
+    """Length of (x, y): sqrt(x^2 + y^2) (np.hypot costs ~7x more; the values here cannot overflow)."""
+    return np.sqrt(x * x + y * y)
 
 
 def to_nt(ax, ay, gamma):
@@ -59,14 +81,12 @@ def to_nt(ax, ay, gamma):
     >>> [round(float(c), 6) for c in to_nt(1.0, 0.0, 90.0)]
     [0.0, -1.0]
     """
-    c, s = cosd(gamma), sind(gamma)
-    return ax * c + ay * s, -ax * s + ay * c
+    return nt(ax, ay, nt_axes(gamma))
 
 
 def from_nt(an, at, gamma):
     """n-t components -> x-y components for crush angle ``gamma`` [deg] (inverse of :func:`to_nt`)."""
-    c, s = cosd(gamma), sind(gamma)
-    return an * c - at * s, an * s + at * c
+    return xy(an, at, nt_axes(gamma))
 
 
 def polar(magnitude, angle):

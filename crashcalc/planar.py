@@ -26,7 +26,7 @@ import numpy as np
 
 from . import checks as ck
 from .checks import Check
-from .geometry import cosd, from_nt, sind, to_nt
+from .geometry import cosd, norm, nt, nt_axes, sind, xy
 from .impact import edr_delta_v, impulse_direction, kinetic_energy, pdof, reduced_mass
 from .pointmass import (closing_message, energy_gain_check, low_speed_check, masses, ratio_checks,
                         scalarize, stack2, vec2, with_nan)
@@ -260,8 +260,10 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
         d_a, d_b, d_c, d_d = lever_arms(h1, phi1, d1, h2, phi2, d2, gam)
         A, B, C = coefficients(mbar, I1, I2, d_a, d_b, d_c, d_d)
         D = 1.0 + C
-        v1n, v1t = to_nt(v1x, v1y, gam)
-        v2n, v2t = to_nt(v2x, v2y, gam)
+        rot = nt_axes(gam)
+        sp1, sp2 = norm(v1x, v1y), norm(v2x, v2y)
+        v1n, v1t = nt(v1x, v1y, rot)
+        v2n, v2t = nt(v2x, v2y, rot)
         v_rn, v_rt = closing_velocity(v1n, v1t, w1, v2n, v2t, w2, d_a, d_b, d_c, d_d)  # Eq. (32)
         r = v_rt / v_rn
         mu0 = critical_impulse_ratio(r, e, A, B, C)
@@ -273,8 +275,8 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
             mu = pct / 100.0 * mu0
         q = q_factor(A, B, mu)
 
-    bad = ck.resolve_invalid(invalid, ck.not_closing(v_rn, v_rt, np.hypot(v1x, v1y), np.hypot(v2x, v2y)),
-                             "not_closing", closing_message(v_rn, system, " at C"))
+    bad = ck.resolve_invalid(invalid, ck.not_closing(v_rn, v_rt, sp1, sp2), "not_closing",
+                             closing_message(v_rn, system, " at C"))
     singular = ~bad & ~(q > 0) | ~np.isfinite(mu)
     bad = bad | ck.resolve_invalid(invalid, singular & ~bad, "singular", lambda i: (
         f"impulse_ratio: mu = {ck.at(mu, i):.4g} makes A - mu B = {ck.at(A - mu * B, i):.4g} not positive "
@@ -288,10 +290,10 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
         V2n, V2t = v2n - Pn / m2, v2t - Pt / m2                               # Eq. (28)-(29)
         W1 = w1 + (d_c * Pn - d_d * Pt) / I1                                  # Eq. (30)
         W2 = w2 + (d_a * Pn - d_b * Pt) / I2                                  # Eq. (31)
-        V1x, V1y = from_nt(V1n, V1t, gam)
-        V2x, V2y = from_nt(V2n, V2t, gam)
-        px, py = from_nt(Pn, Pt, gam)
-        pmag, alpha = np.hypot(px, py), impulse_direction(px, py)
+        V1x, V1y = xy(V1n, V1t, rot)
+        V2x, V2y = xy(V2n, V2t, rot)
+        px, py = xy(Pn, Pt, rot)
+        pmag, alpha = norm(px, py), impulse_direction(px, py)
         t0 = kinetic_energy(m1, v1x, v1y, I1, w1) + kinetic_energy(m2, v2x, v2y, I2, w2)
         rot_f = 0.5 * I1 * W1 * W1 + 0.5 * I2 * W2 * W2
         t1 = kinetic_energy(m1, V1x, V1y) + kinetic_energy(m2, V2x, V2y) + rot_f
@@ -324,10 +326,10 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
         closing_velocity=stack2(v_rn, v_rt), velocity_ratio=nan(r), restitution=scalarize(e),
         critical_impulse_ratio=nan(mu0), impulse_ratio=nan(mu), impulse_ratio_pct=nan(pct),
         initial_velocity=vec2(v1x, v1y, v2x, v2y), initial_velocity_nt=vec2(v1n, v1t, v2n, v2t),
-        initial_velocity_c_nt=c_init, initial_speed=stack2(np.hypot(v1x, v1y), np.hypot(v2x, v2y)),
+        initial_velocity_c_nt=c_init, initial_speed=stack2(sp1, sp2),
         initial_yaw_rate=stack2(w1d, w2d),
         velocity=with_nan(vec2(V1x, V1y, V2x, V2y), bad), velocity_nt=with_nan(vec2(V1n, V1t, V2n, V2t), bad),
-        velocity_c_nt=with_nan(c_final, bad), speed=nan2(np.hypot(V1x, V1y), np.hypot(V2x, V2y)),
+        velocity_c_nt=with_nan(c_final, bad), speed=nan2(norm(V1x, V1y), norm(V2x, V2y)),
         yaw_rate=nan2(np.rad2deg(W1), np.rad2deg(W2)),
         impulse=Impulse(nan(px), nan(py), nan(Pn), nan(Pt), nan(pmag), nan(alpha)),
         energy=Energy(scalarize(t0), nan(t1), nan(loss), nan(loss_pct),

@@ -21,7 +21,7 @@ import numpy as np
 
 from . import checks as ck
 from .checks import Check
-from .geometry import cosd, direction, from_nt, polar, sind, to_nt
+from .geometry import cosd, direction, norm, nt, nt_axes, polar, sind, xy
 from .impact import (critical_point_mass_ratio, edr_delta_v, impulse_direction,
                      impulse_from_momentum, kinetic_energy, pdof, reduced_mass)
 from .results import COLMResult, Energy, Impulse, PointMassImpactResult
@@ -37,7 +37,7 @@ def travel_distance(x, y):
     >>> round(float(travel_distance(42.0, 52.0)), 2), round(float(travel_distance(32.0, 36.0)), 2)
     (66.84, 48.17)
     """
-    return np.hypot(x, y)
+    return norm(x, y)
 
 
 def departure_angle(x, y):
@@ -342,10 +342,11 @@ def colm(*, drag_factor, approach_angle, mass=None, weight=None, rest=None, rest
         v1, v2 = colm_impact_speeds(m1, m2, V1, V2, phi1, phi2, th1, th2)     # Eq. (A1)-(A2)
         v1x, v1y = polar(v1, th1)
         v2x, v2y = polar(v2, th2)
-        v1n, v1t = to_nt(v1x, v1y, gam)                                       # Eq. (A8)-(A9)
-        v2n, v2t = to_nt(v2x, v2y, gam)                                       # Eq. (A10)-(A11)
-        V1n, V1t = to_nt(V1x, V1y, gam)                                       # Eq. (A12)-(A13)
-        V2n, V2t = to_nt(V2x, V2y, gam)                                       # Eq. (A14)-(A15)
+        rot = nt_axes(gam)
+        v1n, v1t = nt(v1x, v1y, rot)                                       # Eq. (A8)-(A9)
+        v2n, v2t = nt(v2x, v2y, rot)                                       # Eq. (A10)-(A11)
+        V1n, V1t = nt(V1x, V1y, rot)                                       # Eq. (A12)-(A13)
+        V2n, V2t = nt(V2x, V2y, rot)                                       # Eq. (A14)-(A15)
         v_rn, v_rt = v2n - v1n, v2t - v1t
         not_closing = ~parallel & ck.not_closing(v_rn, v_rt, V1, V2)
 
@@ -361,8 +362,8 @@ def colm(*, drag_factor, approach_angle, mass=None, weight=None, rest=None, rest
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         px = impulse_from_momentum(m1, V1x, v1x)                              # Eq. (8), (A3)
         py = impulse_from_momentum(m1, V1y, v1y)                              # Eq. (10), (A4)
-        pn, pt = to_nt(px, py, gam)                                           # Eq. (A5)-(A6)
-        pmag = np.hypot(px, py)                                               # Eq. (16)
+        pn, pt = nt(px, py, rot)                                           # Eq. (A5)-(A6)
+        pmag = norm(px, py)                                               # Eq. (16)
         alpha = impulse_direction(px, py)                                     # Eq. (17)
         e = restitution(V1n, V2n, v1n, v2n)                                   # Eq. (7)
         mu = impulse_ratio(pn, pt)                                            # Eq. (15)
@@ -492,13 +493,15 @@ def impact(*, velocity, restitution, mass=None, weight=None, impulse_ratio=None,
         raise ValueError("impulse_ratio: give impulse_ratio or impulse_ratio_pct, not both")
 
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        v1n, v1t = to_nt(v1x, v1y, gam)
-        v2n, v2t = to_nt(v2x, v2y, gam)
+        rot = nt_axes(gam)
+        sp1, sp2 = norm(v1x, v1y), norm(v2x, v2y)
+        v1n, v1t = nt(v1x, v1y, rot)
+        v2n, v2t = nt(v2x, v2y, rot)
         v_rn, v_rt = v2n - v1n, v2t - v1t
         r = v_rt / v_rn
         mu_c = critical_point_mass_ratio(r, e)
-    bad = ck.resolve_invalid(invalid, ck.not_closing(v_rn, v_rt, np.hypot(v1x, v1y), np.hypot(v2x, v2y)),
-                             "not_closing", closing_message(v_rn, system))
+    bad = ck.resolve_invalid(invalid, ck.not_closing(v_rn, v_rt, sp1, sp2), "not_closing",
+                             closing_message(v_rn, system))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         if impulse_ratio is not None:
             mu = number("impulse_ratio", impulse_ratio)
@@ -510,10 +513,10 @@ def impact(*, velocity, restitution, mass=None, weight=None, impulse_ratio=None,
         pt = mu * pn
         V1n, V1t = v1n + pn / m1, v1t + pt / m1
         V2n, V2t = v2n - pn / m2, v2t - pt / m2
-        V1x, V1y = from_nt(V1n, V1t, gam)
-        V2x, V2y = from_nt(V2n, V2t, gam)
-        px, py = from_nt(pn, pt, gam)
-        pmag, alpha = np.hypot(px, py), impulse_direction(px, py)
+        V1x, V1y = xy(V1n, V1t, rot)
+        V2x, V2y = xy(V2n, V2t, rot)
+        px, py = xy(pn, pt, rot)
+        pmag, alpha = norm(px, py), impulse_direction(px, py)
         t0 = kinetic_energy(m1, v1x, v1y) + kinetic_energy(m2, v2x, v2y)
         t1 = kinetic_energy(m1, V1x, V1y) + kinetic_energy(m2, V2x, V2y)
         loss = t0 - t1
@@ -530,11 +533,11 @@ def impact(*, velocity, restitution, mass=None, weight=None, impulse_ratio=None,
     return PointMassImpactResult(
         system=system, mass=stack2(m1, m2), crush_angle=scalarize(gam), heading=stack2(h1, h2),
         initial_velocity=vec2(v1x, v1y, v2x, v2y), initial_velocity_nt=vec2(v1n, v1t, v2n, v2t),
-        initial_speed=stack2(np.hypot(v1x, v1y), np.hypot(v2x, v2y)),
+        initial_speed=stack2(sp1, sp2),
         closing_velocity=stack2(v_rn, v_rt), velocity_ratio=nan(r), reduced_mass=scalarize(mbar),
         restitution=scalarize(e), critical_impulse_ratio=nan(mu_c), impulse_ratio=nan(mu),
         velocity=nanv(V1x, V1y, V2x, V2y), velocity_nt=nanv(V1n, V1t, V2n, V2t),
-        speed=nan2(np.hypot(V1x, V1y), np.hypot(V2x, V2y)),
+        speed=nan2(norm(V1x, V1y), norm(V2x, V2y)),
         impulse=Impulse(nan(px), nan(py), nan(pn), nan(pt), nan(pmag), nan(alpha)),
         energy=Energy(scalarize(t0), nan(t1), nan(loss), nan(pct)),
         delta_v=nan2(dv1, dv2), pdof=nan2(pd1, pd2),
