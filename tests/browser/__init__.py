@@ -1,0 +1,1 @@
+"""Real-browser tests of the workbench (marker ``browser``)."""

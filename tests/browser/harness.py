@@ -1,0 +1,325 @@
+"""Drive the workbench in a real browser: ``streamlit run app.py`` and Debian's Chromium via Playwright.
+
+Shared by the browser tests (``tests/browser``) and ``scripts/screenshots.py``.
+No pytest here. Playwright cannot download its own browser on this machine, so
+Debian's ``chromium`` package is used (``scripts/test.sh`` installs it); when it
+is missing, :func:`launch_chromium` raises with a message saying how to install it.
+
+Streamlit notes (checked with Streamlit 1.68): after every interaction wait for
+``[data-testid="stApp"][data-test-script-state="notRunning"]``; a full-page
+screenshot does not scroll Streamlit's main area, so the viewport is made as tall
+as the page; Material icons try to load fonts from the internet and the client
+probes ``/<page>/_stcore/health`` (404) before it finds the server root -- console
+errors are therefore recorded, not failed on.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
+ROOT = Path(__file__).resolve().parents[2]
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+IDLE = '[data-testid="stApp"][data-test-script-state="notRunning"]'
+RUNNING = '[data-testid="stApp"][data-test-script-state="running"]'
+#: Elements that mean a script raised: Streamlit's exception box (also shown, without details,
+#: when client.showErrorDetails is "none").
+EXCEPTION = '[data-testid="stException"]'
+#: Placeholders Streamlit shows while an element's code is still loading (React Suspense). A fresh
+#: browser cache on a busy machine may still show them after the script run has ended.
+SKELETONS = ('[data-testid="stSkeleton"], [data-testid="stSkeletonElement"], [data-testid="stPendingSkeleton"], '
+             '[data-testid="stLoadingBlockSkeleton"], [data-testid="stAppSkeleton"]')
+SERVER_TIMEOUT = 60.0       # [s] until /_stcore/health answers "ok"
+RUN_TIMEOUT = 60_000        # [ms] for one script run (2 shared cores; the diagrams are drawn too)
+
+
+# ================================================================= server ==
+
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that nothing listens on right now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class StreamlitServer:
+    """``<this python> -m streamlit run app.py`` on a free port, its output kept in a temporary file.
+
+    ``extra_args`` go to ``streamlit run`` after the fixed options.
+
+    Use as a context manager, or call :meth:`start` and :meth:`stop`.
+    """
+
+    def __init__(self, root: Path = ROOT, port: int | None = None, app: str = "app.py",
+                 extra_args: tuple[str, ...] = ()):
+        self.root = Path(root)
+        self.extra_args = tuple(extra_args)
+        self.app = app
+        self.port = port or free_port()
+        self.url = f"http://127.0.0.1:{self.port}"
+        self.proc: subprocess.Popen | None = None
+        self._log = None
+
+    def command(self) -> list[str]:
+        return [sys.executable, "-m", "streamlit", "run", self.app, "--server.headless", "true",
+                "--server.address", "127.0.0.1", "--server.port", str(self.port),
+                "--browser.gatherUsageStats", "false", *self.extra_args]
+
+    def start(self, timeout: float = SERVER_TIMEOUT) -> "StreamlitServer":
+        self._log = tempfile.NamedTemporaryFile(prefix="crashcalc_streamlit_", suffix=".log", delete=False)
+        env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+        self.proc = subprocess.Popen(self.command(), cwd=self.root, stdout=self._log, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL, env=env)
+        try:
+            self.wait_healthy(timeout)
+        except BaseException:
+            self.stop()
+            raise
+        return self
+
+    def wait_healthy(self, timeout: float) -> None:
+        deadline = time.monotonic() + timeout
+        last = "no answer yet"
+        while time.monotonic() < deadline:
+            if self.proc.poll() is not None:
+                raise RuntimeError(f"streamlit exited with code {self.proc.returncode} before "
+                                   f"{self.url}/_stcore/health answered; its output:\n{self.output()}")
+            try:
+                with urllib.request.urlopen(f"{self.url}/_stcore/health", timeout=2) as resp:
+                    body = resp.read().decode("utf-8", "replace").strip()
+                if body == "ok":
+                    return
+                last = f"answered {body[:80]!r}"
+            except (urllib.error.URLError, OSError) as exc:
+                last = repr(exc)
+            time.sleep(0.25)
+        raise RuntimeError(f"{self.url}/_stcore/health did not answer \"ok\" within {timeout:.0f} s "
+                           f"(last: {last}); command: {' '.join(self.command())}; output:\n{self.output()}")
+
+    def output(self) -> str:
+        """Everything the server printed so far."""
+        if self._log is None:
+            return ""
+        try:
+            return Path(self._log.name).read_text(encoding="utf-8", errors="replace")
+        except OSError:
+            return ""
+
+    def tracebacks(self, since: int = 0) -> list[str]:
+        """Python tracebacks the server printed after character ``since`` of its output."""
+        text = self.output()[since:]
+        marker = "Traceback (most recent call last)"
+        return [marker + part[:3000] for part in text.split(marker)[1:]]
+
+    def stop(self) -> None:
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.terminate()
+            try:
+                self.proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait(timeout=10)
+        if self._log is not None:
+            self._log.close()
+            try:
+                os.unlink(self._log.name)
+            except OSError:
+                pass
+            self._log = None
+
+    def __enter__(self) -> "StreamlitServer":
+        return self.start()
+
+    def __exit__(self, *exc) -> None:
+        self.stop()
+
+
+# ================================================================ browser ==
+
+def launch_chromium(playwright, executable: str = CHROMIUM):
+    """Debian's Chromium, headless (``RuntimeError`` saying how to install it when it is missing)."""
+    if not os.access(executable, os.X_OK):
+        raise RuntimeError(f"{executable} not found: the browser tests drive Debian's Chromium "
+                           "(`apt-get install chromium`; `bash scripts/test.sh` installs it). "
+                           "`playwright install` cannot download a browser on this machine.")
+    return playwright.chromium.launch(executable_path=executable, args=CHROMIUM_ARGS)
+
+
+class PageLog:
+    """Console errors (recorded only) and uncaught JavaScript errors of a page."""
+
+    def __init__(self, page):
+        self.console_errors: list[str] = []
+        self.page_errors: list[str] = []
+        page.on("console", lambda m: m.type == "error" and self.console_errors.append(m.text))
+        page.on("pageerror", lambda e: self.page_errors.append(str(e)))
+
+
+def settle(page, timeout: int = RUN_TIMEOUT, quiet: int = 250) -> None:
+    """Wait for the script run(s) an interaction started to end, then check that nothing raised.
+
+    The run may start a moment after the click, or be over before the "running"
+    state could be seen: wait briefly for it, then for "notRunning" to hold for
+    ``quiet`` ms (a run may start another: st.rerun, a changed URL), then for every
+    element to have rendered (no loading placeholder left).
+    """
+    try:
+        page.wait_for_selector(RUNNING, timeout=1500)
+    except PlaywrightTimeout:   # the run was over already, or never started
+        pass
+    deadline = time.monotonic() + timeout / 1000
+    while True:
+        page.wait_for_selector(IDLE, timeout=max(1000, int((deadline - time.monotonic()) * 1000)))
+        page.wait_for_timeout(quiet)
+        if page.locator(IDLE).count() or time.monotonic() > deadline:
+            break
+    page.wait_for_selector(IDLE, timeout=timeout)
+    page.wait_for_function(f"() => !document.querySelector({SKELETONS!r})", timeout=timeout)
+    assert_no_exception(page)
+
+
+def assert_no_exception(page) -> None:
+    boxes = page.locator(EXCEPTION)
+    if boxes.count():
+        texts = "\n---\n".join(boxes.all_inner_texts())
+        raise AssertionError(f"the page shows {boxes.count()} exception box(es):\n{texts}")
+
+
+def open_app(page, base_url: str, path: str = "") -> None:
+    """Open ``base_url/path`` and wait for the first script run to end and a title to show."""
+    page.goto(f"{base_url}/{path.lstrip('/')}", wait_until="domcontentloaded")
+    page.wait_for_selector('[data-testid="stHeading"] h1', timeout=RUN_TIMEOUT)
+    settle(page)
+
+
+def sidebar(page):
+    return page.locator('[data-testid="stSidebar"]')
+
+
+def go_to(page, title: str) -> None:
+    """Open a page by its link in the sidebar navigation."""
+    sidebar(page).locator('[data-testid="stSidebarNav"]').get_by_role("link", name=title, exact=True).click()
+    page.locator('[data-testid="stHeading"] h1', has_text=title).wait_for(timeout=RUN_TIMEOUT)
+    settle(page)
+
+
+def load_example(page, name: str) -> None:
+    """Pick ``name`` in the sidebar's "Example to load" and press "Load example"."""
+    bar = sidebar(page)
+    bar.get_by_role("combobox", name="Example to load").click()
+    page.get_by_role("option", name=name, exact=True).click()
+    bar.get_by_role("button", name="Load example").click()
+    page.locator('[data-testid="stAlert"]', has_text=f"Loaded {name}:").wait_for(timeout=RUN_TIMEOUT)
+    settle(page)
+
+
+def set_units(page, system: str) -> None:
+    """Choose US or SI with the sidebar's Units radio."""
+    group = sidebar(page).get_by_role("radiogroup", name="Units")
+    group.locator('[data-testid="stRadioOption"]', has_text=system).click()
+    settle(page)
+    if not sidebar(page).get_by_role("radiogroup", name="Units").get_by_role("radio", name=system).is_checked():
+        raise AssertionError(f"the Units radio did not switch to {system}")
+
+
+def upload_case(page, path: Path) -> None:
+    """Give a file to the sidebar's "Open a case file (JSON)" uploader."""
+    sidebar(page).locator('[data-testid="stFileUploader"] input[type="file"]').set_input_files(str(path))
+    settle(page)
+
+
+_TABLES_JS = """() => Array.from(document.querySelectorAll('[data-testid="stTable"] table')).map(
+    t => Array.from(t.querySelectorAll('tr')).map(
+        r => Array.from(r.querySelectorAll('th, td')).map(c => c.innerText.trim())))"""
+
+
+def tables(page) -> list[list[list[str]]]:
+    """Every ``st.table`` on the page: rows of cell texts, the header row first."""
+    return page.evaluate(_TABLES_JS)
+
+
+def alerts(page, kind: str | None = None) -> list[str]:
+    """Texts of the alerts shown (kind: "error", "warning", "info", "success" or None for all)."""
+    sel = '[data-testid="stAlert"]'
+    if kind is not None:
+        sel = f'[data-testid="stAlertContent{kind.capitalize()}"]'
+    return [t.strip() for t in page.locator(sel).all_inner_texts()]
+
+
+def wait_images(page, timeout: int = RUN_TIMEOUT) -> None:
+    """Wait until every image of the page has loaded (the diagrams are PNGs)."""
+    page.wait_for_function("() => Array.from(document.images).every(i => i.complete)", timeout=timeout)
+
+
+def content_height(page) -> int:
+    """Height [px] the main area needs to show everything without scrolling."""
+    return int(page.evaluate("""() => {
+        const main = document.querySelector('[data-testid="stMain"]');
+        const block = document.querySelector('[data-testid="stMainBlockContainer"]');
+        return Math.max(main ? main.scrollHeight : 0, block ? block.scrollHeight : 0,
+                        document.documentElement.scrollHeight);
+    }"""))
+
+
+def fit_height(page, width: int, extra: int = 40, max_height: int = 16_000) -> int:
+    """Make the viewport as tall as the page (a full-page screenshot then shows it all)."""
+    page.set_viewport_size({"width": width, "height": 900})    # measure from a short viewport: never shrinks else
+    page.wait_for_timeout(300)
+    height = min(max_height, content_height(page) + extra)
+    page.set_viewport_size({"width": width, "height": height})
+    page.wait_for_timeout(300)                          # layout after the resize
+    for _ in range(3):                                  # images loading may grow the page
+        wait_images(page)
+        grown = min(max_height, content_height(page) + extra)
+        if grown <= height:
+            break
+        height = grown
+        page.set_viewport_size({"width": width, "height": height})
+        page.wait_for_timeout(300)
+    return height
+
+
+def scroll_to_top(page) -> None:
+    page.evaluate("""() => { const m = document.querySelector('[data-testid="stMain"]');
+                             if (m) m.scrollTo(0, 0); window.scrollTo(0, 0); }""")
+
+
+def screenshot(page, path, width: int | None = None, until=None, margin: int | None = None) -> Path:
+    """A PNG of the page from its top, the viewport made as tall as the page first.
+
+    The picture ends ``margin`` px (default 48) below the page's last element
+    (Streamlit's 160 px of bottom padding left out), or ``margin`` px (default 0)
+    below the Playwright locator ``until`` if given.
+    """
+    width = width or page.viewport_size["width"]
+    page.mouse.move(width - 2, 2)       # no tooltip of the last control clicked
+    page.wait_for_timeout(300)
+    scroll_to_top(page)
+    fit_height(page, width)
+    scroll_to_top(page)
+    page.wait_for_timeout(200)
+    if until is None:
+        bottom = page.evaluate("""() => { const b = document.querySelector(
+            '[data-testid="stMainBlockContainer"] > [data-testid="stVerticalBlock"]');
+            return b ? b.getBoundingClientRect().bottom : document.documentElement.scrollHeight; }""")
+    else:
+        box = until.last.bounding_box()
+        if box is None:
+            raise AssertionError(f"{until} is not on the page")
+        bottom = box["y"] + box["height"]
+    margin = margin if margin is not None else (48 if until is None else 0)
+    height = min(page.viewport_size["height"], int(bottom + margin))
+    page.screenshot(path=str(path), animations="disabled", caret="hide",
+                    clip={"x": 0, "y": 0, "width": width, "height": height})
+    return Path(path)
