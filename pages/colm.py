@@ -67,7 +67,5 @@ if result is not None:
     tables = sheets.colm_tables(result, case)
     st.subheader("Results")
     ui.show_tables(tables)
-    ui.figures([("impulse", "Impulse and PDOF", [(case, None)], "impulse"),
-                ("velocity", "Velocities before and after", [(case, None)], "velocities"),
-                ("momentum", "Momentum diagram", [(case, None)], "momentum")], case, page="colm")
+    ui.diagrams("colm", case, {key: [(case, None)] for key in ui.DIAGRAMS["colm"]})
     ui.downloads(case, tables, result.warnings, page="colm")

@@ -41,10 +41,6 @@ if pair is not None:
     ui.show_warnings(pair[1].warnings, "PIM: ")
     table = sheets.compare_table(*pair)
     ui.show_compare(table)
-    ui.figures([("compare_impulse", "Impulses and PDOF: COLM and PIM", sources, "compare_impulse")], both,
-               per_row=1, page="compare")
-    ui.figures([("configuration", "Collision configuration (PIM)", sources[1:], "configuration"),
-                ("velocity", "Velocities, COLM", sources[:1], "velocities_colm"),
-                ("velocity", "Velocities, PIM", sources[1:], "velocities_pim")], both, per_row=3, heading=False,
-               page="compare")
+    ui.diagrams("compare", both, {"compare_impulse": sources, "configuration": sources[1:],
+                                  "velocity_colm": sources[:1], "velocity_pim": sources[1:]})
     ui.downloads(both, [table], (*pair[0].warnings, *pair[1].warnings), inputs, page="compare")

@@ -87,7 +87,5 @@ if result is not None:
             ui.show_table(by_key[key])
     ui.show_tables([by_key["speeds"], by_key["impulse"]])
     ui.show_table(by_key["energy"])
-    ui.figures([("configuration", "Collision configuration", [(case, None)], "configuration"),
-                ("impulse", "Impulse and PDOF", [(case, None)], "impulse"),
-                ("velocity", "Velocities before and after", [(case, None)], "velocities")], case, page="pim")
+    ui.diagrams("pim", case, {key: [(case, None)] for key in ui.DIAGRAMS["pim"]})
     ui.downloads(case, tables, result.warnings, page="pim")

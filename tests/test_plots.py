@@ -7,6 +7,8 @@ rear wheel of Veh 2); C located from each CG by d and phi, CG_i = C - r_i.
 
 from __future__ import annotations
 
+import dataclasses
+import io
 from pathlib import Path
 
 import matplotlib
@@ -464,3 +466,128 @@ def test_unit_labels_must_match_the_result(pim2, compare2):
                  lambda: plots.compare_impulse_figure(compare2[0]["colm"], compare2[0]["pim"], dims, names, "SI")):
         with pytest.raises(ValueError, match="system: the result is in US units"):
             draw()
+
+
+# ------------------------------------------------- layout without an engine --
+
+def _figures(pim2, compare2, legend=True):
+    d, dims, names = compare2
+    return {"configuration": plots.configuration_figure(*pim2, "US", legend=legend),
+            "impulse_pim": plots.impulse_figure(*pim2, "US", legend=legend),
+            "impulse_colm": plots.impulse_figure(d["colm"], dims, names, "US", legend=legend),
+            "compare": plots.compare_impulse_figure(d["colm"], d["pim"], dims, names, "US", legend=legend),
+            "velocity": plots.velocity_figure(pim2[0], pim2[2], "US", legend=legend),
+            "momentum": plots.momentum_figure(d["colm"], names, "US", legend=legend),
+            "conventions": plots.conventions_figure("US")}
+
+
+def test_figures_laid_out_once_everything_inside(pim2, compare2):
+    """No layout engine and no tight bounding box: every axes, label and legend lies inside the figure
+    as made, so one draw at its own size shows everything."""
+    for name, fig in _figures(pim2, compare2).items():
+        assert fig.get_layout_engine() is None, name
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        frame = fig.bbox
+        for ax in fig.axes:
+            for artist in (ax, ax.get_legend(), ax.title, ax.xaxis.label, ax.yaxis.label):
+                if artist is None or not artist.get_visible() or not getattr(artist, "get_text", lambda: "x")():
+                    continue
+                box = artist.get_window_extent(renderer)
+                assert frame.x0 - 1 <= box.x0 and box.x1 <= frame.x1 + 1, (name, artist)
+                assert frame.y0 - 1 <= box.y0 and box.y1 <= frame.y1 + 1, (name, artist)
+        legends = [ax.get_legend() for ax in fig.axes if ax.get_legend() is not None]
+        for ax, leg in ((ax, ax.get_legend()) for ax in fig.axes if ax.get_legend() is not None):
+            assert leg.get_window_extent(renderer).y1 < ax.xaxis.get_tightbbox(renderer).y0, name   # under x axis
+        assert name == "conventions" or legends, name
+        plots.close(fig)
+
+
+def test_png_drawn_at_the_figure_size(pim2):
+    from PIL import Image
+
+    fig = plots.configuration_figure(*pim2, "US")
+    width, height = fig.get_size_inches()
+    for dpi in (plots.SCREEN_DPI, plots.PRINT_DPI):
+        size = Image.open(io.BytesIO(plots.png_bytes(fig, dpi=dpi))).size
+        assert abs(size[0] - width * dpi) <= 1 and abs(size[1] - height * dpi) <= 1
+    plots.close(fig)
+
+
+def test_hidden_legend_takes_no_room_and_reads_the_same(pim2, compare2):
+    shown, hidden = _figures(pim2, compare2), _figures(pim2, compare2, legend=False)
+    for name in ("configuration", "impulse_pim", "compare", "velocity", "momentum"):
+        assert hidden[name].get_size_inches()[1] < shown[name].get_size_inches()[1] - 0.5, name
+        assert all(not ax.get_legend().get_visible() for ax in hidden[name].axes)
+        keys = plots.legend_key(hidden[name])
+        assert keys == plots.legend_key(shown[name]), name
+        for key, ax in zip(keys, shown[name].axes):
+            assert [text for _, text in key["entries"]] == [t.get_text() for t in ax.get_legend().get_texts()]
+            assert key["title"] == ax.get_legend().get_title().get_text()
+    key = plots.legend_key(hidden["configuration"])[0]
+    assert [sw["kind"] for sw, _ in key["entries"]] == ["patch", "patch", "marker", "marker"]
+    assert key["entries"][0][0]["edge"] == plots.COLORS[0].lower() and key["entries"][2][0]["fill"] == "left"
+    key = plots.legend_key(hidden["velocity"])[0]
+    assert [sw["dashed"] for sw, _ in key["entries"]] == [False, True, False, True]     # pre solid, post dashed
+    for figs in (shown, hidden):
+        for fig in figs.values():
+            plots.close(fig)
+
+
+# ------------------------------------------------------ compare, by panel --
+
+def _pixels_per_unit(fig):
+    fig.canvas.draw()
+    ax = fig.axes[0] if len(fig.axes) == 1 else None
+    return [np.diff(a.transData.transform([[0, 0], [1, 1]]), axis=0)[0] for a in ([ax] if ax else fig.axes)]
+
+
+def test_compare_panels_drawn_apart_keep_one_scale(compare2):
+    d, dims, names = compare2
+    view = plots.compare_impulse_view(d["colm"], d["pim"], dims)
+    panels = [plots.compare_panel_figure(r, dims, names, "US", view) for r in (d["colm"], d["pim"])]
+    both = plots.compare_impulse_figure(d["colm"], d["pim"], dims, names, "US")
+    boxes = [np.array(p.axes[0].get_position().bounds[2:]) * p.get_size_inches() for p in panels]
+    assert np.allclose(boxes[0], boxes[1])                      # equal axes boxes [in] (legends may differ)
+    assert all(p.get_size_inches()[0] == plots.PANEL_WIDTH for p in panels)
+    bare = [plots.compare_panel_figure(r, dims, names, "US", view, legend=False) for r in (d["colm"], d["pim"])]
+    assert np.allclose(bare[0].get_size_inches(), bare[1].get_size_inches())   # on the page: the same size
+    scales = [_pixels_per_unit(p)[0] for p in panels] + _pixels_per_unit(both)
+    assert np.allclose(scales, scales[0], rtol=1e-6)            # same pixels per foot everywhere
+    for panel, ax in zip(panels, both.axes):                    # the same arrows as in the two-panel figure
+        assert np.allclose(arrow(panel.axes[0], "impulse-1"), arrow(ax, "impulse-1"))
+        assert panel.axes[0].get_title() == ax.get_title()
+        assert np.allclose(np.ptp(panel.axes[0].get_xlim()), np.ptp(ax.get_xlim()))
+    for fig in (*panels, *bare, both):
+        plots.close(fig)
+
+
+def _nan_except(result, keep):
+    """``result`` with every field not in ``keep`` made NaN (numbers, arrays, nested results) or None."""
+    def blank(value):
+        if dataclasses.is_dataclass(value):
+            return dataclasses.replace(value, **{f.name: blank(getattr(value, f.name))
+                                                 for f in dataclasses.fields(value)})
+        if isinstance(value, dict):
+            return {k: blank(v) for k, v in value.items()}
+        if isinstance(value, (tuple, str, bool)) or value is None:
+            return None
+        return np.full(np.shape(value), np.nan)
+
+    return dataclasses.replace(result, **{f.name: blank(getattr(result, f.name))
+                                          for f in dataclasses.fields(result) if f.name not in keep})
+
+
+@pytest.mark.parametrize("what", sorted(plots.DRAWN_FIELDS))
+def test_drawn_fields_are_all_a_diagram_reads(what, pim2, compare2):
+    """A diagram drawn from a result whose other fields are NaN is the same picture: the cache keys
+    (workbench.ui) made of these fields cannot miss a change of the drawing."""
+    d, dims, names = compare2
+    res = {"configuration": pim2[0], "impulse_pim": pim2[0], "impulse_colm": d["colm"]}[what]
+    dims = pim2[1] if what != "impulse_colm" else dims
+    draw = plots.configuration_figure if what == "configuration" else plots.impulse_figure
+    pngs = [plots.png_bytes(draw(r, dims, names, "US")) for r in (res, _nan_except(res, plots.DRAWN_FIELDS[what]))]
+    assert pngs[0] == pngs[1]
+    other = dataclasses.replace(res, heading=np.asarray(res.heading) + 1.0)
+    assert plots.drawn_key(other, what) != plots.drawn_key(res, what)
+    assert plots.drawn_key(dataclasses.replace(res, restitution=0.5), what) == plots.drawn_key(res, what)

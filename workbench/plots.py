@@ -1,12 +1,21 @@
 """Diagrams of a solved collision: configuration, impulse and PDOF, velocities, momentum.
 
 matplotlib only (never streamlit). Every figure is a :class:`matplotlib.figure.Figure`
-made here without pyplot, so no global figure state is touched and the module
-works under any backend, including ``matplotlib.use("Agg")``. Pass a figure to
-``st.pyplot(fig)`` or :func:`png_bytes`, then close it (:func:`close`, or
-``plt.close(fig)``, which is harmless). Every ``plot_*`` function draws into
-``ax`` (a new figure when None) and returns the Axes; every ``*_figure``
+made here without pyplot (on its own Agg canvas), so no global figure state is
+touched and the module works under any backend, including ``matplotlib.use("Agg")``.
+Render a figure with :func:`png_bytes` (or pass it to ``st.pyplot``), then close it
+(:func:`close`, or ``plt.close(fig)``, which is harmless). Every ``plot_*`` function
+draws into ``ax`` (a new figure when None) and returns the Axes; every ``*_figure``
 function returns a new Figure.
+
+Speed: a figure made here is laid out once, by arithmetic, when it is made
+(:func:`_layout`): the axes box gets the data's aspect ratio, fixed margins sized
+from the measured tick labels, and the legend goes under the x axis. So no layout
+engine runs at draw time and :func:`png_bytes` draws once (no
+``bbox_inches="tight"``, which draws twice). A diagram costs about 50-80 ms at
+:data:`SCREEN_DPI`, against 130-300 ms with constrained layout and a tight box.
+Axes given by the caller are left where they are (the legend then sits under the
+axes, for the caller's layout engine).
 
 Conventions are those of :mod:`crashcalc.geometry`: angles in degrees
 counter-clockwise from +x; heading = where the front points; the impact center
@@ -37,13 +46,16 @@ angle: from the vehicle's axis to the arrow), ``velocity-pre-i``/``velocity-post
 
 from __future__ import annotations
 
+import dataclasses
 import io
+import json
 
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Arc, Circle, Patch, Polygon, Wedge
-from matplotlib.ticker import StrMethodFormatter
+from matplotlib.ticker import MaxNLocator, StrMethodFormatter
 from matplotlib.transforms import offset_copy
 
 from crashcalc.geometry import cosd, sind, wrap180
@@ -56,6 +68,26 @@ INK = "#222222"
 GUIDE = "#808080"
 TOTAL = "#b0b0b0"
 FIGSIZE = (7.0, 6.4)
+#: Most intervals between the ticks of an axis (MaxNLocator's nbins).
+TICKS = 8
+#: The same for the two panels of :func:`compare_impulse_figure`.
+COMPARE_TICKS = 5
+#: Resolution of the diagrams on the page [dots per inch]; a 7 in wide diagram is 700 px.
+SCREEN_DPI = 100
+#: Resolution of the PNG downloads (for reports) [dots per inch].
+PRINT_DPI = 200
+#: zlib level of the page PNGs (1: fastest, a third larger than the default 6) and of the downloads.
+SCREEN_PNG_COMPRESSION = 1
+PRINT_PNG_COMPRESSION = 6
+#: Fixed parts of a diagram's layout [in]: space for the title above the axes, to the right of
+#: each axes, between the x axis and the legend, below the legend, and around measured labels.
+TITLE_SPACE = 0.42
+RIGHT_SPACE = 0.25
+LEGEND_GAP = 0.1
+BOTTOM_SPACE = 0.1
+LABEL_PAD = 0.1
+#: Height / width of an axes box is kept in this range; beyond it the data limits grow instead.
+ASPECT_RANGE = (0.45, 1.35)
 FONT = 9.5
 SUB = "₁₂"
 #: Default length of the largest impulse arrow, as a share of the mean vehicle length.
@@ -74,10 +106,100 @@ def _angle_of(vec) -> float:
     return float(np.degrees(np.arctan2(vec[1], vec[0])))
 
 
+def new_figure(figsize=FIGSIZE) -> Figure:
+    """A Figure of its own (not pyplot's) on an Agg canvas, at :data:`SCREEN_DPI`, with no layout engine."""
+    fig = Figure(figsize=figsize, dpi=SCREEN_DPI)
+    FigureCanvasAgg(fig)
+    return fig
+
+
 def _new_axes(ax, figsize=FIGSIZE):
+    """``ax``, or the axes of a new figure (the caller lays it out with :func:`_layout` when done)."""
     if ax is not None:
         return ax
-    return Figure(figsize=figsize, layout="constrained").subplots()
+    return new_figure(figsize).add_axes((0.12, 0.35, 0.83, 0.55))
+
+
+def _legend_size(legend) -> tuple[float, float]:
+    """(width, height) of a legend as drawn [in]; (0, 0) for None. Lays out its text once (the draw reuses it)."""
+    if legend is None:
+        return 0.0, 0.0
+    box = legend.get_window_extent(legend.figure.canvas.get_renderer())
+    return box.width / legend.figure.dpi, box.height / legend.figure.dpi
+
+
+def _y_label_space(ax) -> float:
+    """Width left of an axes for its y tick labels and y label [in], from the tick labels' text.
+
+    The labels are not laid out (creating the ticks is much of a draw's cost):
+    every character is taken as wide as the widest one used in numbers
+    (the minus sign, 0.84 em of DejaVu Sans); the tick labels are :data:`FONT` (:func:`_frame`).
+    """
+    axis = ax.yaxis
+    lo, hi = sorted(ax.get_ylim())
+    locs = [v for v in axis.get_major_locator()() if lo <= v <= hi]
+    texts = axis.get_major_formatter().format_ticks(locs) if locs else [""]
+    chars = max(len(t) for t in texts)
+    label = axis.label.get_size() * 1.2 if axis.label.get_text() else 0.0
+    return (chars * 0.84 * FONT + label + 3.5 + 4.0 + 6.0) / 72.0      # + tick length, tick pad, label pad
+
+
+def _x_label_space(ax) -> float:
+    """Height below an axes for its x tick labels (:data:`FONT`, see :func:`_frame`) and x label [in]."""
+    label = ax.xaxis.label.get_size() * 1.25 if ax.xaxis.label.get_text() else 0.0
+    return (FONT * 1.25 + label + 3.5 + 3.5 + 4.0 + 2.0) / 72.0      # + tick length, tick pad, label pad
+
+
+def _layout(fig, axes, width=FIGSIZE[0], top=TITLE_SPACE, left=None) -> None:
+    """Size ``fig`` and place ``axes`` (side by side, one row) and their legends, without a layout engine.
+
+    Each axes gets a left margin for its y tick labels and label, the same
+    width as the others, and a height from its data aspect ratio (equal aspect:
+    the box shows the data limits exactly; beyond :data:`ASPECT_RANGE` the
+    shorter side's limits are widened to fill the box). Each legend (measured)
+    hangs under its axes' x axis, centred on it. The figure is as tall as that
+    needs and at least ``width`` wide (wider if a legend needs it). ``left`` [in] fixes the left
+    margin instead of measuring it (so that figures drawn apart get equal boxes).
+    """
+    legends = [lg if lg is not None and lg.get_visible() else None for lg in (ax.get_legend() for ax in axes)]
+    sizes = [_legend_size(lg) for lg in legends]
+    width = max(width, len(axes) * (max(w for w, _ in sizes) + 0.3))
+    leg_h = max(h for _, h in sizes)
+    below = max(_x_label_space(ax) for ax in axes)
+    ratios = [np.ptp(ax.get_ylim()) / np.ptp(ax.get_xlim()) for ax in axes]
+    ratio = float(np.clip(max(ratios), *ASPECT_RANGE))
+    lefts = [0.8 if left is None else left] * len(axes)
+    for _ in range(1 if left is not None else 2):   # y ticks depend on the box height: a guess, then the result
+        box_w = (width - sum(lefts) - RIGHT_SPACE * len(axes)) / len(axes)
+        box_h = box_w * ratio
+        height = top + box_h + below + (LEGEND_GAP + leg_h if leg_h else 0.0) + BOTTOM_SPACE
+        fig.set_size_inches(width, height)
+        x = 0.0
+        for ax, margin in zip(axes, lefts):
+            ax.set_position(((x + margin) / width, (height - top - box_h) / height, box_w / width, box_h / height))
+            x += margin + box_w + RIGHT_SPACE
+        lefts = [_y_label_space(ax) for ax in axes] if left is None else lefts
+    for ax, lg in zip(axes, legends):
+        if ax.get_aspect() == 1.0:
+            _fill_box(ax, ratio)
+        if lg is not None:
+            pos = ax.get_position()
+            lg.set_loc("upper center")
+            lg.set_bbox_to_anchor(((pos.x0 + pos.x1) / 2, (height - top - box_h - below - LEGEND_GAP) / height),
+                                  transform=fig.transFigure)
+
+
+def _fill_box(ax, ratio) -> None:
+    """Widen the x or the y limits (about their middle) so that equal-aspect data fill a box of height /
+    width ``ratio`` (matplotlib would shrink the box instead)."""
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    dx, dy = x1 - x0, y1 - y0
+    if dy > ratio * dx:
+        grow = (dy / ratio - dx) / 2
+        ax.set_xlim(x0 - grow, x1 + grow)
+    elif dy < ratio * dx:
+        grow = (ratio * dx - dy) / 2
+        ax.set_ylim(y0 - grow, y1 + grow)
 
 
 def _require_one(result, what, per_vehicle, scalar=()):
@@ -178,14 +300,19 @@ def _frame(ax, system, kind, prefix=""):
     ax.set_ylabel(f"{prefix}y [{unit}]", fontsize=FONT + 0.5)
     ax.grid(True, lw=0.4, alpha=0.4)
     ax.tick_params(labelsize=FONT)
+    for axis in (ax.xaxis, ax.yaxis):      # at most ~9 ticks: every tick costs about 1 ms to draw
+        axis.set_major_locator(MaxNLocator(nbins=TICKS, steps=[1, 2, 2.5, 5, 10]))
 
 
-def _legend_below(ax, handles, title=None, ncol=1):
-    """Legend under the x label (kept out of the drawing); constrained layout makes room for it."""
-    where = offset_copy(ax.transAxes, fig=ax.figure, y=-36, units="points")
+def _legend_below(ax, handles, title=None, ncol=1, visible=True):
+    """Legend under the x label (kept out of the drawing); :func:`_layout` places it in a figure made here.
+    A legend that is not ``visible`` is neither drawn nor given room: :func:`legend_key` still reads it
+    (the page shows it as text beside the diagram)."""
+    where = offset_copy(ax.transAxes, fig=ax.figure, y=-42, units="points")
     leg = ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), bbox_transform=where,
                     ncol=ncol, fontsize=FONT, title=title, title_fontsize=FONT, frameon=False,
-                    handlelength=2.4, alignment="left")
+                    handlelength=2.4, alignment="left", borderaxespad=0.0)
+    leg.set_visible(visible)
     return leg
 
 
@@ -229,10 +356,11 @@ def cg_positions(pim_result) -> np.ndarray:
 
 def _cg_symbol(ax, xy, r, gid):
     """The usual quartered CG symbol, radius ``r`` [data units]."""
+    # add_artist, not add_patch: the limits are set by _fit, and a wedge's data limits cost 1 ms each
     for k in range(4):
-        ax.add_patch(Wedge(tuple(xy), r, 90 * k, 90 * (k + 1), fc=INK if k % 2 == 0 else "white", ec="none",
-                           zorder=12.5))                     # above the labels: never hidden
-    ax.add_patch(Circle(tuple(xy), r, fill=False, ec=INK, lw=1.0, zorder=12.5, gid=gid))
+        ax.add_artist(Wedge(tuple(xy), r, 90 * k, 90 * (k + 1), fc=INK if k % 2 == 0 else "white", ec="none",
+                            zorder=12.5))                     # above the labels: never hidden
+    ax.add_artist(Circle(tuple(xy), r, fill=False, ec=INK, lw=1.0, zorder=12.5, gid=gid))
 
 
 def _draw_vehicle(ax, i, cg, heading, length, width):
@@ -313,14 +441,17 @@ def _draw_pair(ax, res, dims):
 
 # --------------------------------------------------------------- configuration --
 
-def plot_configuration(pim_result, dims, names, system, ax=None):
-    """The collision configuration to scale, C at the origin (equal aspect). Returns the Axes."""
+def plot_configuration(pim_result, dims, names, system, ax=None, legend=True):
+    """The collision configuration to scale, C at the origin (equal aspect). Returns the Axes.
+
+    With ``legend=False`` the legend is made but hidden (see :func:`legend_key`); so in the others.
+    """
     if not isinstance(pim_result, PIMResult):
         raise ValueError(f"pim_result: the configuration needs a PIMResult (C, d, phi); "
                          f"got {type(pim_result).__name__}")
     _require_one(pim_result, "pim_result", ("heading", "impact_distance", "impact_angle"), ("crush_angle",))
     system, dims, names = _check_system(system, pim_result), _check_dims(dims), _names(names)
-    ax = _new_axes(ax)
+    owns, ax = ax is None, _new_axes(ax)
     cgs, size, pts = _draw_pair(ax, pim_result, dims)
     _draw_nt(ax, float(pim_result.crush_angle), size)
     g = float(pim_result.crush_angle)
@@ -329,16 +460,18 @@ def plot_configuration(pim_result, dims, names, system, ax=None):
     d, phi, h = (np.asarray(getattr(pim_result, k), float) for k in ("impact_distance", "impact_angle", "heading"))
     handles = [_vehicle_handle(i, f"{i + 1}: {names[i]}, heading {h[i]:.1f}°; C at d = {d[i]:.2f} {unit}, "
                                   f"φ = {phi[i]:.1f}°") for i in (0, 1)]
-    _legend_below(ax, handles + [_cg_handle(), _c_handle()], ncol=1)
+    _legend_below(ax, handles + [_cg_handle(), _c_handle()], ncol=1, visible=legend)
     _fit(ax, pts, 0.12 * size)
     _frame(ax, system, "length")
     ax.set_title("Collision configuration to scale (C at the origin)", fontsize=FONT + 2)
+    if owns:
+        _layout(ax.figure, [ax])
     return ax
 
 
-def configuration_figure(pim_result, dims, names, system) -> Figure:
+def configuration_figure(pim_result, dims, names, system, legend=True) -> Figure:
     """A new Figure with :func:`plot_configuration`."""
-    return plot_configuration(pim_result, dims, names, system).figure
+    return plot_configuration(pim_result, dims, names, system, legend=legend).figure
 
 
 # --------------------------------------------------------------------- impulse --
@@ -374,9 +507,27 @@ def _impulse_arrow(ax, i, tail, vec, ref, pdof, arc_at, text, size):
     return far
 
 
+def _impulse_points(res, dims, scale):
+    """(points, size): what the impulse diagram of ``res`` shows (outlines, crush plane, arrows and room
+    for their labels) and the longest vehicle length; no drawing (see :func:`compare_impulse_view`)."""
+    heads, vecs = np.asarray(res.heading, float), _impulse_vectors(res) * scale
+    size = max(d[0] for d in dims)
+    if isinstance(res, PIMResult):
+        cgs = cg_positions(res)
+        t = _u(float(res.crush_angle) + 90)
+        reach = [v * (1 + 0.6 * size / max(np.hypot(*v), 1e-9)) for v in vecs]   # room for the labels
+        pts = [vehicle_corners(cgs[i], heads[i], *dims[i]) for i in (0, 1)] + [[-0.8 * size * t, 0.8 * size * t],
+                                                                                reach]
+    else:
+        cgs = _colm_places(heads, dims, vecs)
+        pts = [vehicle_corners(cgs[i], heads[i], *dims[i]) for i in (0, 1)] + [[cgs[i] - vecs[i] * 1.35]
+                                                                                for i in (0, 1)]
+    return np.vstack(pts), size
+
+
 def _pim_impulse(ax, res, dims, scale):
     """PIM: both vehicles in configuration, each arrow from C into the vehicle it acts on."""
-    cgs, size, pts = _draw_pair(ax, res, dims)
+    cgs, size, _ = _draw_pair(ax, res, dims)
     heads, vecs = np.asarray(res.heading, float), _impulse_vectors(res) * scale
     g = float(res.crush_angle)
     _draw_center(ax, size, [g + 90, g - 90, _angle_of(vecs[0]), _angle_of(vecs[1])]
@@ -386,8 +537,6 @@ def _pim_impulse(ax, res, dims, scale):
         # the arc at C runs from the rearward axis (PDOF 0: force pointing to the rear) to the arrow
         _impulse_arrow(ax, i, np.zeros(2), vecs[i], heads[i] + 180.0, float(res.pdof[i]), np.zeros(2),
                        f"on {i + 1}: {mag} {unit}", size)
-    reach = [v * (1 + 0.6 * size / max(np.hypot(*v), 1e-9)) for v in vecs]   # room for the labels
-    return np.vstack([pts, reach]), size
 
 
 def _colm_places(heads, dims, vecs):
@@ -406,17 +555,14 @@ def _colm_impulse(ax, res, dims, scale):
     cgs = _colm_places(heads, dims, vecs)
     size = max(d[0] for d in dims)
     unit, mag = label("impulse", res.system), _fmt(float(res.impulse.magnitude))
-    pts = []
     for i in (0, 1):
-        pts.append(_draw_vehicle(ax, i, cgs[i], heads[i], *dims[i]))
+        _draw_vehicle(ax, i, cgs[i], heads[i], *dims[i])
         # the arc at the CG runs from the forward axis to the direction the force comes from
         _impulse_arrow(ax, i, cgs[i] - vecs[i], vecs[i], heads[i], float(res.pdof[i]), cgs[i],
                        f"on {i + 1}: {mag} {unit}", size)
-        pts.append([cgs[i] - vecs[i] * 1.35])
-    return np.vstack(pts), size
 
 
-def plot_impulse(result, dims, names, system, ax=None, title=None, scale=None):
+def plot_impulse(result, dims, names, system, ax=None, title=None, scale=None, legend=True, span=None):
     """Impulse on each vehicle and its PDOF; COLMResult or PIMResult. Returns the Axes.
 
     PIM: both vehicles in configuration, each impulse arrow acting at C and
@@ -424,59 +570,119 @@ def plot_impulse(result, dims, names, system, ax=None, title=None, scale=None):
     side, each arrow pointing at the CG. ``scale`` is the arrow length per unit
     of impulse [length / impulse]; by default the arrow is 0.7 of the mean
     vehicle length (give two diagrams one scale to compare magnitudes, as
-    :func:`compare_impulse_figure` does).
+    :func:`compare_impulse_figure` does). ``span`` (width, height) [length]
+    sets the data limits' size, centred on the drawing (one span for two
+    diagrams: equal aspect then gives them one scale on equal boxes).
     """
     if not isinstance(result, (COLMResult, PIMResult)):
         raise ValueError(f"result: must be a COLMResult or a PIMResult; got {type(result).__name__}")
     _one_case(result)
     system, dims, names = _check_system(system, result), _check_dims(dims), _names(names)
-    ax = _new_axes(ax)
+    owns, ax = ax is None, _new_axes(ax)
     scale = default_impulse_scale([result], dims) if scale is None else float(scale)
     is_pim = isinstance(result, PIMResult)
-    pts, size = (_pim_impulse if is_pim else _colm_impulse)(ax, result, dims, scale)
-    _fit(ax, pts, 0.1 * size)
+    (_pim_impulse if is_pim else _colm_impulse)(ax, result, dims, scale)
+    _fit(ax, *_impulse_limits(result, dims, scale, span))
     _frame(ax, system, "length")
     handles = [_vehicle_handle(i, f"{i + 1}: {names[i]}: PDOF {float(result.pdof[i]):.1f}°, "
                                   f"ΔV {_speed_text(float(result.delta_v[i]), system)}") for i in (0, 1)]
     where = "at C" if is_pim else "at the CG (point mass)"
     _legend_below(ax, handles + [_cg_handle()] + ([_c_handle()] if is_pim else []),
-                  title=f"Arrows: impulse on each vehicle, acting {where}; equal and opposite.\n{PDOF_NOTE}")
+                  title=f"Arrows: impulse on each vehicle, acting {where}; equal and opposite.\n{PDOF_NOTE}",
+                  visible=legend)
     ax.set_title(title or f"Impulse and PDOF ({'PIM' if is_pim else 'COLM'})", fontsize=FONT + 2)
+    if owns:
+        _layout(ax.figure, [ax])
     return ax
 
 
-def impulse_figure(result, dims, names, system, title=None) -> Figure:
+def impulse_figure(result, dims, names, system, title=None, legend=True) -> Figure:
     """A new Figure with :func:`plot_impulse`."""
-    return plot_impulse(result, dims, names, system, title=title).figure
+    return plot_impulse(result, dims, names, system, title=title, legend=legend).figure
 
 
-def _same_span(axes):
-    """Give every axes the same data span (centred on its own content): equal aspect then means equal scale."""
-    spans = [(np.ptp(a.get_xlim()), np.ptp(a.get_ylim())) for a in axes]
-    w, h = max(s[0] for s in spans), max(s[1] for s in spans)
-    for a in axes:
-        cx, cy = np.mean(a.get_xlim()), np.mean(a.get_ylim())
-        a.set_xlim(cx - w / 2, cx + w / 2)
-        a.set_ylim(cy - h / 2, cy + h / 2)
+def _impulse_limits(result, dims, scale, span=None):
+    """(points, pad) for :func:`_fit`: the drawing with a margin, or a box of ``span`` about its middle."""
+    pts, size = _impulse_points(result, dims, scale)
+    pad = 0.1 * size
+    if span is None:
+        return pts, pad
+    mid = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+    half = 0.5 * np.asarray(span, dtype=float)
+    return np.array([mid - half, mid + half]), 0.0
 
 
-def compare_impulse_figure(colm_result, pim_result, dims, names, system) -> Figure:
-    """COLM and PIM impulse diagrams side by side (two axes), arrows at one common scale."""
+#: Width of one panel of the compare diagram when drawn as a figure of its own [in] (two make the 12 in
+#: of :func:`compare_impulse_figure`), and the steps of its ticks.
+PANEL_WIDTH = 6.0
+_STEPS = [1, 2, 2.5, 5, 10]
+
+
+def compare_impulse_view(colm_result, pim_result, dims) -> dict:
+    """What the two panels of the COLM-vs-PIM impulse diagram share, computed without drawing: the arrow
+    ``scale`` [length / impulse], the data ``span`` (width, height) [length] of both (equal aspect on
+    equal boxes: one scale for the outlines too), and the ``left`` margin [in] their y tick labels need.
+    Each panel can then be drawn alone (:func:`compare_panel_figure`), and one that did not change kept."""
+    dims = _check_dims(dims)
+    scale = default_impulse_scale([colm_result, pim_result], dims)
+    boxes = []
+    for res in (colm_result, pim_result):
+        pts, size = _impulse_points(res, dims, scale)
+        boxes.append((pts.min(axis=0) - 0.1 * size, pts.max(axis=0) + 0.1 * size))
+    span = np.max([hi - lo for lo, hi in boxes], axis=0)
+    ratio = float(np.clip(span[1] / span[0], *ASPECT_RANGE))
+    span = np.array([max(span[0], span[1] / ratio), max(span[1], span[0] * ratio)])     # as _fill_box does
+    chars = 1
+    for lo, hi in boxes:
+        mid = 0.5 * (lo[1] + hi[1])
+        ticks = MaxNLocator(nbins=COMPARE_TICKS, steps=_STEPS).tick_values(mid - span[1] / 2, mid + span[1] / 2)
+        chars = max(chars, *(len(f"{t:g}") for t in ticks if mid - span[1] / 2 <= t <= mid + span[1] / 2))
+    left = (chars * 0.84 * FONT + (FONT + 0.5) * 1.2 + 13.5) / 72.0       # as _y_label_space
+    return {"scale": float(scale), "span": [float(span[0]), float(span[1])], "left": float(left)}
+
+
+def _compare_panel(ax, res, dims, names, system, view, legend):
+    which = "COLM (point mass)" if isinstance(res, COLMResult) else "PIM (planar)"
+    unit = label("impulse", system)
+    plot_impulse(res, dims, names, system, ax=ax, scale=view["scale"], span=view["span"], legend=legend,
+                 title=f"{which}: |P| = {_fmt(float(res.impulse.magnitude))} {unit}")
+    for axis in (ax.xaxis, ax.yaxis):       # narrower panels: fewer ticks (and half the cost of the ticks)
+        axis.set_major_locator(MaxNLocator(nbins=COMPARE_TICKS, steps=_STEPS))
+
+
+def _check_pair(colm_result, pim_result):
     if not isinstance(colm_result, COLMResult) or not isinstance(pim_result, PIMResult):
         raise ValueError("compare_impulse_figure: needs a COLMResult and a PIMResult, in that order")
     _one_case(colm_result, "colm_result")
     _one_case(pim_result, "pim_result")
+
+
+def compare_impulse_figure(colm_result, pim_result, dims, names, system, legend=True) -> Figure:
+    """COLM and PIM impulse diagrams side by side (two axes), arrows and outlines at one common scale."""
+    _check_pair(colm_result, pim_result)
     dims = _check_dims(dims)
-    fig = Figure(figsize=(12.0, 6.6), layout="constrained")
-    axes = fig.subplots(1, 2)
-    scale = default_impulse_scale([colm_result, pim_result], dims)
-    unit = label("impulse", system)
-    for ax, res, which in zip(axes, (colm_result, pim_result), ("COLM (point mass)", "PIM (planar)")):
-        plot_impulse(res, dims, names, system, ax=ax, scale=scale,
-                     title=f"{which}: |P| = {_fmt(float(res.impulse.magnitude))} {unit}")
-    _same_span(axes)
-    fig.suptitle("Impulse and PDOF, COLM vs PIM (arrows to the same scale)", fontsize=FONT + 3)
+    view = compare_impulse_view(colm_result, pim_result, dims)
+    fig = new_figure((2 * PANEL_WIDTH, 6.6))
+    axes = [fig.add_axes((0.05 + 0.5 * k, 0.35, 0.42, 0.55)) for k in (0, 1)]
+    for ax, res in zip(axes, (colm_result, pim_result)):
+        _compare_panel(ax, res, dims, names, system, view, legend)
+    _layout(fig, axes, width=2 * PANEL_WIDTH, top=TITLE_SPACE + 0.4)
+    fig.suptitle("Impulse and PDOF, COLM vs PIM (arrows to the same scale)", fontsize=FONT + 3,
+                 y=1 - 0.12 / fig.get_size_inches()[1], va="top")
     return fig
+
+
+def compare_panel_figure(result, dims, names, system, view, legend=True) -> Figure:
+    """One panel of :func:`compare_impulse_figure` (the COLM or the PIM one, by the result's type) as a
+    figure of its own, :data:`PANEL_WIDTH` wide. Two panels made with the same ``view``
+    (:func:`compare_impulse_view`) have equal boxes and one scale."""
+    if not isinstance(result, (COLMResult, PIMResult)):
+        raise ValueError(f"result: must be a COLMResult or a PIMResult; got {type(result).__name__}")
+    _one_case(result)
+    ax = _new_axes(None)
+    _compare_panel(ax, result, _check_dims(dims), names, system, view, legend)
+    _layout(ax.figure, [ax], width=PANEL_WIDTH, left=view["left"])
+    return ax.figure
 
 
 # ------------------------------------------------------------------ velocities --
@@ -499,12 +705,12 @@ def _span(pts):
     return max(float(np.ptp(pts[:, 0])), float(np.ptp(pts[:, 1])), 1e-9)
 
 
-def plot_velocities(result, names, system, ax=None):
+def plot_velocities(result, names, system, ax=None, legend=True):
     """Pre-impact (solid) and post-impact (dashed) CG velocities drawn from the origin. Returns the Axes."""
     pre, post = _velocities(result)
     _one_case(result)
     system, names = _check_system(system, result), _names(names)
-    ax = _new_axes(ax)
+    owns, ax = ax is None, _new_axes(ax)
     span = _span(np.vstack([pre, post, [[0, 0]]]))
     handles = []
     for i in (0, 1):
@@ -521,16 +727,18 @@ def plot_velocities(result, names, system, ax=None):
         w0, w = np.asarray(result.initial_yaw_rate, float), np.asarray(result.yaw_rate, float)
         title += "\nyaw rates (counter-clockwise +), initial → final:" + "".join(
             f"\n    {names[i]}: {w0[i]:.1f} → {w[i]:.1f} deg/s" for i in (0, 1))
-    _legend_below(ax, handles, title=title)
+    _legend_below(ax, handles, title=title, visible=legend)
     _fit(ax, np.vstack([pre, post, [[0, 0]]]), 0.12 * span)
     _frame(ax, system, "speed", prefix="velocity ")
     ax.set_title("CG velocities (from the origin)", fontsize=FONT + 2)
+    if owns:
+        _layout(ax.figure, [ax])
     return ax
 
 
-def velocity_figure(result, names, system) -> Figure:
+def velocity_figure(result, names, system, legend=True) -> Figure:
     """A new Figure with :func:`plot_velocities`."""
-    return plot_velocities(result, names, system).figure
+    return plot_velocities(result, names, system, legend=legend).figure
 
 
 # -------------------------------------------------------------------- momentum --
@@ -551,13 +759,13 @@ def _momentum_chain(ax, chain, ls, sym, when, names, unit):
     return handles
 
 
-def plot_momentum(colm_result, names, system, ax=None):
+def plot_momentum(colm_result, names, system, ax=None, legend=True):
     """COLM momentum diagram: m1 v1 + m2 v2 and m1 V1 + m2 V2 head to tail, closing on one total. Returns the Axes."""
     if not isinstance(colm_result, COLMResult):
         raise ValueError(f"colm_result: must be a COLMResult; got {type(colm_result).__name__}")
     _one_case(colm_result, "colm_result")
     system, names = _check_system(system, colm_result), _names(names)
-    ax = _new_axes(ax)
+    owns, ax = ax is None, _new_axes(ax)
     m = np.asarray(colm_result.mass, float)[:, None]
     pre = m * np.asarray(colm_result.impact_velocity, float)
     post = m * np.asarray(colm_result.separation_velocity, float)
@@ -569,19 +777,22 @@ def plot_momentum(colm_result, names, system, ax=None):
     handles.append(Line2D([], [], color=TOTAL, lw=7.0,
                           label=f"total momentum  {_fmt(float(np.hypot(*total)))} {unit}, "
                                 f"direction {_angle_of(total):.1f}°"))
-    _legend_below(ax, handles, title="Both chains end on the same total: linear momentum is conserved.")
+    _legend_below(ax, handles, title="Both chains end on the same total: linear momentum is conserved.",
+                  visible=legend)
     pts = np.vstack([[0, 0], pre[0], post[0], total])
     _fit(ax, pts, 0.1 * _span(pts))
     _frame(ax, system, "impulse", prefix="momentum ")
     for axis in (ax.xaxis, ax.yaxis):
         axis.set_major_formatter(StrMethodFormatter("{x:,.0f}"))
     ax.set_title("Conservation of linear momentum (COLM)", fontsize=FONT + 2)
+    if owns:
+        _layout(ax.figure, [ax])
     return ax
 
 
-def momentum_figure(colm_result, names, system) -> Figure:
+def momentum_figure(colm_result, names, system, legend=True) -> Figure:
     """A new Figure with :func:`plot_momentum`."""
-    return plot_momentum(colm_result, names, system).figure
+    return plot_momentum(colm_result, names, system, legend=legend).figure
 
 
 # ----------------------------------------------------------------- conventions --
@@ -625,7 +836,7 @@ def _sketch_center(ax, system):
     _text_beyond(ax, c + [0.12, 0.12], 45, "C", boxed=False, fontsize=FONT + 3, weight="bold")
     _panel(ax, f"2. Impact center C: distance d [{label('length', system)}] and\n"
                "   angle φ from the CG, counter-clockwise + from\n   the forward axis.",
-           lo=(-2.6, -2.4), hi=(3.4, 2.4))
+           lo=(-2.6, -2.4), hi=(4.0, 2.4))
 
 
 def _sketch_plane(ax):
@@ -672,22 +883,90 @@ def _sketch_pdof(ax):
 def conventions_figure(system="US") -> Figure:
     """A labelled sketch of the conventions: x-y and heading, C by d and phi, Gamma with n-t, PDOF."""
     system = check_system(system)
-    fig = Figure(figsize=(8.0, 7.6), layout="constrained")
-    axes = fig.subplots(2, 2)
+    width, side, gap, box_w, box_h = 8.0, 0.2, 0.4, 3.6, 3.3       # [in]
+    top, title_h, bottom = 0.45, 0.62, 0.12                        # suptitle; three-line panel titles
+    height = top + 2 * (title_h + box_h) + bottom
+    fig = new_figure((width, height))
+    axes = np.array([[fig.add_axes(((side + c * (box_w + gap)) / width,
+                                    (bottom + (1 - r) * (title_h + box_h)) / height, box_w / width, box_h / height))
+                      for c in (0, 1)] for r in (0, 1)])
     _sketch_heading(axes[0, 0])
     _sketch_center(axes[0, 1], system)
     _sketch_plane(axes[1, 0])
     _sketch_pdof(axes[1, 1])
-    fig.suptitle("Conventions (sketches, not to scale)", fontsize=FONT + 2)
+    for ax in axes.flat:
+        _fill_box(ax, box_h / box_w)        # four boxes of one size; the sketches get the spare room
+    fig.suptitle("Conventions (sketches, not to scale)", fontsize=FONT + 2, y=1 - 0.1 / height, va="top")
     return fig
+
+
+# ------------------------------------------------------------- what is drawn --
+
+#: The result fields each diagram reads (with its dims, names and system): a diagram of two results that
+#: agree on these is the same picture, so a cache may key it on :func:`drawn_key`. tests/test_plots.py
+#: checks each list by drawing from a result whose other fields are all NaN.
+DRAWN_FIELDS = {
+    "configuration": ("system", "heading", "impact_distance", "impact_angle", "crush_angle"),
+    "impulse_colm": ("system", "valid", "heading", "crush_angle", "impulse", "pdof", "delta_v"),
+    "impulse_pim": ("system", "valid", "heading", "impact_distance", "impact_angle", "crush_angle", "impulse",
+                    "pdof", "delta_v"),
+}
+
+
+def drawn_key(result, what: str) -> str:
+    """The fields ``DRAWN_FIELDS[what]`` of ``result`` as JSON text, every number at full precision."""
+    def plain(value):
+        if dataclasses.is_dataclass(value):
+            return {f.name: plain(getattr(value, f.name)) for f in dataclasses.fields(value)}
+        if isinstance(value, str):
+            return value
+        return np.asarray(value, dtype=float).tolist()
+
+    return json.dumps({name: plain(getattr(result, name)) for name in DRAWN_FIELDS[what]}, allow_nan=True)
+
+
+# ----------------------------------------------------------------- legend key --
+
+def _swatch(handle) -> dict:
+    """How a legend handle looks, as plain data: kind "patch" (face, edge colours), "line" (colour,
+    dash, width) or "marker" (edge colour, fill: "full", "left" half, "none")."""
+    from matplotlib.colors import to_hex
+
+    if isinstance(handle, Patch):
+        return {"kind": "patch", "face": to_hex(handle.get_facecolor(), keep_alpha=True),
+                "edge": to_hex(handle.get_edgecolor())}
+    if isinstance(handle, Line2D) and handle.get_linestyle() in ("None", "", " ", "none"):
+        face = handle.get_markerfacecolor()
+        fill = "none" if face in ("white", "none") else handle.get_fillstyle()
+        return {"kind": "marker", "edge": to_hex(handle.get_markeredgecolor()), "fill": fill}
+    return {"kind": "line", "color": to_hex(handle.get_color()), "dashed": handle.get_linestyle() != "-",
+            "width": float(handle.get_linewidth())}
+
+
+def legend_key(fig) -> list[dict]:
+    """What each axes' legend says, visible or not, as plain data for a key outside the figure:
+    per axes with a legend, ``{"axes_title", "title", "entries": [(swatch, label), ...]}`` (see
+    :func:`_swatch`). The labels are the legend's texts, unchanged."""
+    out = []
+    for ax in fig.axes:
+        leg = ax.get_legend()
+        if leg is None:
+            continue
+        entries = [(_swatch(h), t.get_text()) for h, t in zip(leg.legend_handles, leg.get_texts())]
+        out.append({"axes_title": ax.get_title(), "title": leg.get_title().get_text(), "entries": entries})
+    return out
 
 
 # ------------------------------------------------------------------------ PNG --
 
-def png_bytes(fig, dpi=120) -> bytes:
-    """The figure as PNG bytes (white background, tight bounding box)."""
+def png_bytes(fig, dpi=SCREEN_DPI, compress_level=None) -> bytes:
+    """The figure as PNG bytes on white, drawn once at its own size (no ``bbox_inches="tight"``: the
+    figures made here are laid out to fit). ``compress_level`` (zlib, 0-9) defaults to
+    :data:`SCREEN_PNG_COMPRESSION` at :data:`SCREEN_DPI` or below and :data:`PRINT_PNG_COMPRESSION` above."""
+    if compress_level is None:
+        compress_level = SCREEN_PNG_COMPRESSION if dpi <= SCREEN_DPI else PRINT_PNG_COMPRESSION
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight", facecolor="white")
+    fig.savefig(buf, format="png", dpi=dpi, facecolor="white", pil_kwargs={"compress_level": int(compress_level)})
     return buf.getvalue()
 
 

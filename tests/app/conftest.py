@@ -12,6 +12,8 @@ from __future__ import annotations
 import json
 
 import pandas as pd
+import pytest
+from streamlit.runtime.media_file_manager import MediaFileManager
 from streamlit.testing.v1 import AppTest
 
 from crashcalc import case as cs
@@ -113,3 +115,46 @@ def mismatches(at: AppTest, tables: list[sheets.Table], expected: dict[str, str]
 
 def number(text: str) -> float:
     return float(text.replace(",", "").replace("%", ""))
+
+
+# ------------------------------------------------------------------ diagrams --
+
+def diagram_selector(at: AppTest, page: str):
+    """The page's diagram selector (a segmented control)."""
+    return at.button_group(key=f"diagram:{page}")
+
+
+def diagram_keys(at: AppTest) -> list[str]:
+    """The HTML of every diagram key (legend) the page shows beside its diagram."""
+    return [h.value for h in at.get("html") if "crashcalc-diagram-key" in h.value]
+
+
+@pytest.fixture
+def deferred(monkeypatch) -> dict:
+    """file name -> the callable a download button registered to make the file when clicked
+    (Streamlit's ``data=callable``), recorded as the page registers it."""
+    made = {}
+    real = MediaFileManager.add_deferred
+
+    def record(self, data_callable, mimetype, coordinates, file_name=None, **kwargs):
+        made[file_name] = data_callable
+        return real(self, data_callable, mimetype, coordinates, file_name, **kwargs)
+
+    monkeypatch.setattr(MediaFileManager, "add_deferred", record)
+    return made
+
+
+@pytest.fixture
+def drawn(monkeypatch) -> list[str]:
+    """The kinds of every diagram drawn for the page (cache misses), in order."""
+    from workbench import ui
+
+    kinds = []
+    real = ui.draw_figure
+
+    def counting(kind, *args, **kwargs):
+        kinds.append(kind)
+        return real(kind, *args, **kwargs)
+
+    monkeypatch.setattr(ui, "draw_figure", counting)
+    return kinds

@@ -3,10 +3,16 @@ negative restitution, goal seek, bounded widgets and refused cases."""
 
 from __future__ import annotations
 
-from tests.app.conftest import (case_of, errors, layout, load_example, mismatches, number, open_page, run,
-                                shown, start, warnings, widget)
+import io
+
+from PIL import Image
+
+from crashcalc import case as cs
+from tests.app.conftest import (case_of, diagram_keys, diagram_selector, errors, layout, load_example, mismatches,
+                                number, open_page, run, shown, start, warnings, widget)
 from tests.article import COLM_CONTINUED_TEXT, COLM_EXAMPLE1, FIG3, FIG3_SCI
 from tests.conftest import matches_printed
+from workbench import export, plots, sheets, ui
 
 
 def test_brach2007_fig3_every_printed_value_on_the_page():
@@ -127,7 +133,67 @@ def test_colm_page_diagrams_and_downloads():
     for text in ("PNG: Impulse and PDOF", "PNG: Velocities before and after", "PNG: Momentum diagram",
                  "Excel workbook (all tables)", "CSV: Coefficients"):
         assert text in labels
-    assert len(at.get("image")) == 3
+    selector = diagram_selector(at, "colm")
+    assert selector.options == ["Impulse and PDOF", "Velocities before and after", "Momentum diagram"]
+    assert selector.value == "impulse"
+    assert len(at.image) == 1                                   # one diagram at a time
+    (key,) = diagram_keys(at)                                   # its legend, as text beside it
+    for text in ("PDOF 51.1°", "PDOF -38.9°", "ΔV 49.3 ft/s (33.6 mph)", "Veh 1 (eastbound)", "CG (centre of gravity)"):
+        assert text in key
+
+
+def test_each_diagram_chosen_in_turn_and_kept_across_pages():
+    at = start()
+    urls = {}
+    for value, text in (("velocity", "pre-impact: 61.9 ft/s (42.2 mph)"), ("momentum", "total momentum"),
+                        ("impulse", "PDOF 51.1°")):
+        diagram_selector(at, "colm").set_value(value)
+        run(at)
+        assert len(at.image) == 1 and not errors(at)
+        (key,) = diagram_keys(at)
+        assert text in key, value
+        urls[value] = at.image[0].value[0]
+    assert len(set(urls.values())) == 3                         # three different pictures
+    diagram_selector(at, "colm").set_value("momentum")
+    run(at)
+    at = open_page(open_page(at, "pages/pim.py"), "pages/colm.py")
+    assert diagram_selector(at, "colm").value == "momentum"
+
+
+def test_a_changed_input_draws_only_the_diagram_shown(drawn):
+    at = start()
+    widget(at, "colm", "vehicles.0.drag_factor").set_value(0.6137)      # a case no other test draws
+    before = len(drawn)
+    run(at)
+    assert drawn[before:] == ["impulse"]
+    run(at)                                                              # nothing changed: nothing drawn
+    assert drawn[before:] == ["impulse"]
+    diagram_selector(at, "colm").set_value("momentum")
+    run(at)
+    diagram_selector(at, "colm").set_value("impulse")                    # drawn already: from the cache
+    run(at)
+    assert drawn[before:] == ["impulse", "momentum"]
+    assert len(at.image) == 1 and not at.exception
+
+
+def test_downloads_are_made_when_clicked(deferred):
+    at = start()
+    case = case_of(at, "colm")
+    stem = export.file_stem(case)
+    pngs = {name: make for name, make in deferred.items() if name.endswith(".png")}
+    assert sorted(pngs) == sorted(f"{stem}_{tag}.png" for tag in ("impulse", "velocities", "momentum"))
+    res = cs.run(cs.prepare(case))
+    dims, names = ui.dims_of(case), sheets.vehicle_names(case)
+    for tag, kind in (("impulse", "impulse"), ("momentum", "momentum")):
+        data = pngs[f"{stem}_{tag}.png"]()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n"
+        width, height = Image.open(io.BytesIO(data)).size
+        screen = ui.draw_figure(kind, [res], dims, names, "US", legend=False).get_size_inches()
+        assert width == round(screen[0] * plots.PRINT_DPI)          # 200 dpi, for a report
+        assert height > round(screen[1] * plots.PRINT_DPI)          # with the legend under the diagram
+    tables = layout(at, "colm")
+    csv = deferred[export.csv_name(case, tables[0])]()
+    assert csv == tables[0].to_csv() and csv.startswith("Quantity,Unit,")
 
 
 def test_colm_page_survives_switching_pages():
@@ -137,18 +203,3 @@ def test_colm_page_survives_switching_pages():
     at = open_page(open_page(at, "pages/pim.py"), "pages/colm.py")
     assert widget(at, "colm", "vehicles.0.drag_factor").value == 0.7
     assert shown(at, layout(at, "colm"), "restitution") == "-0.05"
-
-
-def test_diagrams_can_be_switched_off_and_stay_off():
-    at = start()
-    at.toggle(key="diagrams_toggle:colm").set_value(False)
-    run(at)
-    assert not at.get("image") and at.table
-    at = open_page(at, "pages/compare.py")
-    assert at.toggle(key="diagrams_toggle:compare").value is False
-    assert not at.get("image") and at.table
-    at.toggle(key="diagrams_toggle:compare").set_value(True)
-    run(at)
-    assert len(at.get("image")) == 4
-    at = open_page(at, "pages/pim.py")
-    assert len(at.get("image")) == 3

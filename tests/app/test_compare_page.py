@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 
 from crashcalc import case as cs
-from tests.app.conftest import errors, load_example, number, run, start, warnings, widget
+from tests.app.conftest import (diagram_keys, diagram_selector, errors, load_example, number, run, start, warnings,
+                                widget)
 from tests.article import TABLE1
 from tests.conftest import EXAMPLES, matches_printed
 from workbench import sheets
@@ -106,7 +107,44 @@ def test_compare_page_diagrams_and_downloads():
                  "PNG: Velocities, COLM", "PNG: Velocities, PIM", "Excel workbook (all tables)",
                  "CSV: Table 1 COLM vs PIM", "Download the compare case (JSON)"):
         assert text in labels
-    assert len(at.get("image")) == 4
+    selector = diagram_selector(at, "compare")
+    assert selector.options == ["Impulses and PDOF: COLM and PIM", "Collision configuration (PIM)",
+                                "Velocities, COLM", "Velocities, PIM"]
+    assert selector.value == "compare_impulse" and len(at.image) == 2        # the COLM and the PIM panel
+    keys = diagram_keys(at)                      # one key per panel, headed by the panel's title
+    assert len(keys) == 2
+    assert "COLM (point mass): |P| = 3,827 lb-s" in keys[0] and "acting at the CG" in keys[0]
+    assert "PIM (planar)" in keys[1] and "acting at C" in keys[1]
+    urls = set()
+    for value in ("configuration", "velocity_colm", "velocity_pim"):
+        diagram_selector(at, "compare").set_value(value)
+        run(at)
+        assert len(at.image) == 1 and len(diagram_keys(at)) == 1 and not errors(at)
+        urls.add(at.image[0].value[0])
+    assert len(urls) == 3
+
+
+def test_a_pim_sheet_change_draws_only_the_pim_panel(drawn):
+    at = start("pages/pim.py")
+    widget(at, "pim", "vehicles.1.impact_distance").set_value(2.5432)       # a case no other test draws
+    run(at)
+    at.switch_page("pages/compare.py")
+    before = len(drawn)
+    run(at)
+    assert drawn[before:] in (["compare_panel"], ["compare_panel"] * 2)       # the COLM one may be cached
+    assert len(at.image) == 2
+    urls = [i.value[0] for i in at.image]
+    at.switch_page("pages/pim.py")
+    run(at)
+    widget(at, "pim", "vehicles.1.impact_distance").set_value(2.5321)       # moves C: the PIM panel only
+    run(at)
+    at.switch_page("pages/compare.py")
+    before = len(drawn)
+    run(at)
+    assert drawn[before:] == ["compare_panel"]
+    new = [i.value[0] for i in at.image]
+    assert new[0] == urls[0] and new[1] != urls[1]                          # COLM panel kept, PIM redrawn
+    assert not errors(at)
 
 
 def test_different_crush_angles_are_explained():

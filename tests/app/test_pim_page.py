@@ -5,9 +5,11 @@ from __future__ import annotations
 
 import pytest
 
-from tests.app.conftest import errors, layout, load_example, mismatches, run, shown, start, warnings, widget
+from tests.app.conftest import (case_of, diagram_keys, diagram_selector, errors, layout, load_example, mismatches, run, shown,
+                                start, warnings, widget)
 from tests.article import FIG8, FIG10
 from tests.conftest import matches_printed
+from workbench import export
 
 #: Printed sheet cells that are inputs (widgets on the page), by result path -> case path.
 INPUTS = {"mass.0": "vehicles.0.mass", "mass.1": "vehicles.1.mass",
@@ -97,10 +99,40 @@ def test_impulse_ratio_below_critical_changes_results():
     assert shown(at, tables, "impulse_ratio_pct") == "50.0"
 
 
-def test_pim_page_diagrams_and_downloads():
+def test_pim_page_diagrams_and_downloads(deferred):
     at = start("pages/pim.py")
     labels = [b.label for b in at.get("download_button")]
     for text in ("PNG: Collision configuration", "PNG: Impulse and PDOF", "PNG: Velocities before and after",
                  "Excel workbook (all tables)", "CSV: Constants"):
         assert text in labels
-    assert len(at.get("image")) == 3
+    selector = diagram_selector(at, "pim")
+    assert selector.options == ["Collision configuration", "Impulse and PDOF", "Velocities before and after"]
+    assert selector.value == "configuration" and len(at.image) == 1
+    (key,) = diagram_keys(at)
+    assert "C at d = 7.10 ft, φ = 0.0°" in key and "C (impact center)" in key      # Fig. 8 geometry
+    stem = export.file_stem(case_of(at, "pim"))
+    assert sorted(n for n in deferred if n.startswith(stem) and n.endswith(".png")) == sorted(  # made when clicked
+        f"{stem}_{tag}.png" for tag in ("configuration", "impulse", "velocities"))
+    diagram_selector(at, "pim").set_value("velocity")
+    run(at)
+    (key,) = diagram_keys(at)
+    assert len(at.image) == 1 and "0.0 → 304.5 deg/s" in key                    # final yaw rate of Fig. 8
+
+
+def test_configuration_is_drawn_again_only_when_the_geometry_changes(drawn):
+    at = start("pages/pim.py")
+    assert diagram_selector(at, "pim").value == "configuration"
+    widget(at, "pim", "vehicles.1.impact_distance").set_value(2.4321)    # a geometry no other test draws
+    before = len(drawn)
+    run(at)
+    url = at.image[0].value[0]
+    assert drawn[before:] == ["configuration"]
+    for e in (0.3, 0.6):                     # e does not move the vehicles: the same picture, not drawn
+        widget(at, "pim", "restitution").set_value(e)
+        run(at)
+        assert at.image[0].value[0] == url
+    assert drawn[before:] == ["configuration"]
+    assert shown(at, layout(at, "pim"), "restitution") == "0.600"           # while the results did change
+    diagram_selector(at, "pim").set_value("impulse")                        # the impulse depends on e
+    run(at)
+    assert drawn[before:] == ["configuration", "impulse"] and not errors(at)
