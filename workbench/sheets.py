@@ -15,6 +15,7 @@ No Streamlit here: the pages call :func:`colm_tables`, :func:`pim_tables` and
 from __future__ import annotations
 
 import math
+from decimal import ROUND_HALF_UP, Decimal
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,17 +56,26 @@ def format_number(value, fmt: Fmt) -> str:
     ('0.00', '356,608.0')
     >>> format_number(6037.66, Fmt(2, sci=True)), format_number(None, Fmt(2))
     ('6.04E+03', '')
+
+    Halves round away from zero, after dropping round-off below 12 significant
+    digits, so that the same quantity computed two ways (30.95 and
+    30.950000000000006) always shows the same digits:
+
+    >>> format_number(30.95, Fmt(1)), format_number(30.950000000000006, Fmt(1)), format_number(-2404.5, Fmt(0))
+    ('31.0', '31.0', '-2405')
     """
     if value is None:
         return ""
     x = float(value)
     if not math.isfinite(x):
         return "n/a"
+    clean = Decimal(f"{x:.12g}")
     if fmt.sci:
-        text = f"{x:.{fmt.decimals}E}"
+        text = f"{float(clean):.{fmt.decimals}E}"
         mantissa = text.split("E")[0]
     else:
-        text = f"{x:,.{fmt.decimals}f}" if fmt.thousands else f"{x:.{fmt.decimals}f}"
+        q = clean.quantize(Decimal(1).scaleb(-fmt.decimals), rounding=ROUND_HALF_UP)
+        text = f"{q:,.{fmt.decimals}f}" if fmt.thousands else f"{q:.{fmt.decimals}f}"
         mantissa = text
     if text.startswith("-") and not any(c in "123456789" for c in mantissa):
         text = text[1:]     # -0.00 -> 0.00
