@@ -564,7 +564,7 @@ CHANGE_JS = """([old]) => {
 TABLES_TEXT_JS = """() => [...document.querySelectorAll('[data-testid="stTable"]')].map(t => t.innerText).join("|")"""
 
 #: page -> (label of the input changed by the browser rerun, which of the inputs with that label, first value, step)
-BROWSER_INPUT = {"colm": ("Drag factor f", 0, 0.58, 0.0004), "pim": ("Distance d, CG to C", 1, 2.35, 0.01)}
+BROWSER_INPUT = {"colm": ("Drag factor f", 0, 0.58, 0.0004), "pim": ("Distance d to C", 1, 2.35, 0.01)}
 
 
 def browser_reruns(browser, url: str, page_name: str, n: int, runs: RunLog) -> dict:

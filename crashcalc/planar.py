@@ -279,9 +279,9 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
                              closing_message(v_rn, system, " at C"))
     singular = ~bad & ~(q > 0) | ~np.isfinite(mu)
     bad = bad | ck.resolve_invalid(invalid, singular & ~bad, "singular", lambda i: (
-        f"impulse_ratio: mu = {ck.at(mu, i):.4g} makes A - mu B = {ck.at(A - mu * B, i):.4g} not positive "
+        f"impulse_ratio: μ = {ck.at(mu, i):.4g} makes A - μB = {ck.at(A - mu * B, i):.4g} not positive "
         f"(A = {ck.at(A, i):.4g}, B = {ck.at(B, i):.4g}), so the normal impulse would not be compressive "
-        "or mu_0 is undefined; choose |mu| closer to 0."))
+        "or μ0 is undefined; choose |μ| closer to 0."))
 
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         Pn = normal_impulse(mbar, e, v_rn, q)
@@ -345,12 +345,12 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
 
 def _pim_checks(mu, mu0, r, loss, tangential, t0, v_rn, system, rot_share, W1, W2):
     return [
-        *ratio_checks(mu, mu0, "mu_0"),
+        *ratio_checks(mu, mu0, "μ0"),
         energy_gain_check(loss, t0),
         Check("tangential_energy_gain", tangential < -1e-9 * np.abs(t0),
               lambda i: (f"The tangential impulse adds {-ck.at(tangential, i):,.1f} of energy at C (its work is "
-                         "negative): sliding and shearing at the contact can only dissipate energy. mu pushes "
-                         "along the sliding (r = " f"{ck.at(r, i):.3f}, mu = {ck.at(mu, i):.3f}); choose a smaller |mu| "
+                         "negative): sliding and shearing at the contact can only dissipate energy. μ pushes "
+                         "along the sliding (r = " f"{ck.at(r, i):.3f}, μ = {ck.at(mu, i):.3f}); choose a smaller |μ| "
                          "of the sign of r."),
               "the tangential impulse adds energy at C, which friction cannot do."),
         low_speed_check(v_rn, system, " at C"),

@@ -223,22 +223,22 @@ def energy_gain_check(loss, initial):
         "kinetic energy gained, which a collision cannot do.")
 
 
-def ratio_checks(mu, mu_c, name="mu_c"):
+def ratio_checks(mu, mu_c, name="μc"):
     """Impulse ratio beyond the critical ratio, or of the opposite sign."""
     tol = ck.RATIO_TOLERANCE
     beyond = np.abs(mu) > np.abs(mu_c) * (1 + tol) + 1e-12
     opposite = (np.sign(mu) * np.sign(mu_c) < 0) & (np.abs(mu) > 1e-12)
     return [
         Check("impulse_ratio_beyond_critical", beyond & ~opposite,
-              lambda i: (f"|mu| = {abs(ck.at(mu, i)):.3f} exceeds the critical ratio |{name}| = "
+              lambda i: (f"|μ| = {abs(ck.at(mu, i)):.3f} exceeds the critical ratio |{name}| = "
                          f"{abs(ck.at(mu_c, i)):.3f}: there is more tangential impulse than sliding at the "
                          "contact can supply, so the tangential relative velocity reverses."),
-              f"|mu| above the critical ratio |{name}|: more tangential impulse than sliding can supply."),
+              f"|μ| above the critical ratio |{name}|: more tangential impulse than sliding can supply."),
         Check("impulse_ratio_opposite", opposite,
-              lambda i: (f"mu = {ck.at(mu, i):.3f} has the opposite sign of the critical ratio {name} = "
+              lambda i: (f"μ = {ck.at(mu, i):.3f} has the opposite sign of the critical ratio {name} = "
                          f"{ck.at(mu_c, i):.3f}: the tangential impulse would speed up sliding at the contact "
                          "instead of resisting it."),
-              f"mu of the opposite sign to {name}: the tangential impulse speeds up sliding."),
+              f"μ of the opposite sign to {name}: the tangential impulse speeds up sliding."),
     ]
 
 

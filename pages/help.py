@@ -204,6 +204,7 @@ def _equations(rows) -> None:
 
 
 st.title("Help")
+state.show_flash(None)     # "Loaded Example 2 ..." from the sidebar, when it was pressed on this page
 st.write(f"The methods and equations follow {ARTICLE}. Equation numbers below are the article's.")
 
 st.header("Assumptions")

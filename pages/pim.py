@@ -24,10 +24,10 @@ with st.container(border=True):
         else:
             st.caption("SI: vehicles are given by their mass m.")
     with forms[1]:
-        ui.choice(SLOT, "inertia", "Yaw inertia given as", {"inertia": "Inertia I", "radius": "Radius of gyration k"},
+        ui.choice(SLOT, "inertia", "Yaw inertia given as", {"inertia": "Inertia I", "radius": "Gyration radius k"},
                   state.inertia_form(case), state.to_inertia_form)
     with forms[2]:
-        ui.choice(SLOT, "velocity", "Initial velocity given as", {"xy": "vx, vy", "polar": "Speed and direction"},
+        ui.choice(SLOT, "velocity", "Initial velocity given as", {"xy": "vx, vy", "polar": "Speed, direction"},
                   state.velocity_form(case), state.to_velocity_form)
     with forms[3]:
         ui.choice(SLOT, "ratio", "Impulse ratio \u03bc given as", {"percent": "% of \u03bc0", "absolute": "Value"},
@@ -50,7 +50,7 @@ with st.container(border=True):
                 ui.number(case, SLOT, v + "radius_of_gyration", "Radius of gyration k", container=pair[1])
             ui.number(case, SLOT, v + "heading", "Heading \u03b8 (front)")
             pair = st.columns(2)
-            ui.number(case, SLOT, v + "impact_distance", "Distance d, CG to C", container=pair[0])
+            ui.number(case, SLOT, v + "impact_distance", "Distance d to C", container=pair[0])
             ui.number(case, SLOT, v + "impact_angle", "Angle \u03c6 to C", container=pair[1])
             pair = st.columns(2)
             if state.velocity_form(case) == "xy":

@@ -130,13 +130,13 @@ def test_compare_table_difference_and_highlight():
     rows = {r.label: k for k, r in enumerate(table.rows)}
     diff = sheets.COMPARE_COLUMNS[2]
     assert shown.loc[rows["V1t, final"], diff] == "-23.14"       # 15.1719 - 38.3167, from the unrounded values
-    assert shown.loc[rows["pdof1"], diff] == "-25.0"
+    assert shown.loc[rows["PDOF 1"], diff] == "-25.0"
     assert shown.loc[rows["\u03a91 (final yaw rate)"], sheets.COMPARE_COLUMNS[0]] == "\u2014"
     css = table.highlight()
     assert css.loc[rows["V1t, final"], diff] == sheets.HIGHLIGHT_CSS           # 60 % apart
     assert css.loc[rows["V1n, final"], diff] == ""                             # equal to 0.01 %
     assert css.loc[rows["\u03a91 (final yaw rate)"], diff] == sheets.HIGHLIGHT_CSS   # COLM ignores yaw
-    assert css.loc[rows["pdof2"], diff] == sheets.HIGHLIGHT_CSS
+    assert css.loc[rows["PDOF 2"], diff] == sheets.HIGHLIGHT_CSS
     assert (css.drop(columns=[diff]) == "").all().all()
     styled = table.styled()
     assert styled.data.equals(shown)

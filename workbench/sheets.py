@@ -400,8 +400,8 @@ COMPARE_ROWS = (
     ("\u0394V2", "speed", "delta_v.1", "delta_v.1", F1),
     ("Pn", "impulse", "impulse.n", "impulse.n", F0),
     ("Pt", "impulse", "impulse.t", "impulse.t", F0),
-    ("pdof1", "angle", "pdof.0", "pdof.0", F1),
-    ("pdof2", "angle", "pdof.1", "pdof.1", F1),
+    ("PDOF 1", "angle", "pdof.0", "pdof.0", F1),
+    ("PDOF 2", "angle", "pdof.1", "pdof.1", F1),
 )
 
 
@@ -467,4 +467,4 @@ def compare_table(colm_result, pim_result) -> CompareTable:
                f"more than {HIGHLIGHT_RELATIVE:.0%} of the larger value (angles: by more than "
                f"{HIGHLIGHT_DEGREES:g} deg, wrapped to [-180, 180)), and where point-mass mechanics has no "
                f"such quantity ({DASH}: COLM ignores yaw).")
-    return CompareTable("table1", "COLM vs PIM (Table 1)", COMPARE_COLUMNS, tuple(rows), caption, tuple(flags))
+    return CompareTable("table1", "COLM vs PIM, laid out as Table 1", COMPARE_COLUMNS, tuple(rows), caption, tuple(flags))
