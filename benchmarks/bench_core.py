@@ -402,7 +402,7 @@ def primitives(chunk: int, repeats: int) -> list[dict]:
     mask = rng.random(chunk) < 0.01
     from crashcalc.geometry import sind
     ops = {
-        "crashcalc.geometry.sind (remainder + sin + where)": lambda: sind(deg),
+        "crashcalc.geometry.sind (fmod + sin + where)": lambda: sind(deg),
         "np.sin (float64)": lambda: np.sin(rad),
         "np.cos (float64)": lambda: np.cos(rad),
         "np.remainder(x, 360)": lambda: np.remainder(deg, 360.0),
