@@ -58,6 +58,7 @@ import importlib.metadata as metadata
 import json
 import os
 import platform
+import runpy
 import socket
 import statistics
 import subprocess
@@ -465,8 +466,8 @@ class RunLog:
         return out
 
 
-#: What a launcher could import before starting the server (the what-if of the cold load).
-PRELOAD = "pandas,pyarrow,matplotlib.figure,matplotlib.backends.backend_agg,workbench.state,workbench.ui,workbench.plots"
+#: What the run command's launcher (scripts/serve.py) imports before starting the server.
+PRELOAD = ",".join(runpy.run_path(str(Path(__file__).resolve().parent.parent / "scripts" / "serve.py"))["PRELOAD"])
 
 
 @contextlib.contextmanager
@@ -783,9 +784,9 @@ def markdown(res: dict) -> str:
     if wi:
         cold = "; ".join(f"{PAGE_TITLES[p]} {wi['cold_preloaded'][p]['ready']['median']:.2f} s (server script "
                          f"{wi['cold_preloaded'][p]['server_script']['median']:.2f} s)" for p in PAGES)
-        lines += ["", "**What-ifs outside the app's files** (same measurements):", "",
-                  f"- Cold first load with a launcher that imports `{wi['preload_modules']}` before starting the "
-                  f"server: {cold}."]
+        lines += ["", "**The run command's launcher, and a what-if** (same measurements):", "",
+                  f"- Cold first load through `scripts/serve.py` (the README's run command), which imports "
+                  f"`{wi['preload_modules']}` before starting the server: {cold}."]
         for p, b in wi["rerun_no_post_gc"].items():
             base = br["rerun"][p]
             lines.append(f"- {PAGE_TITLES[p]} rerun with `runner.postScriptGC = false`: end to end "

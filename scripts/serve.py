@@ -11,24 +11,29 @@ moves that second out of the first page load. Nothing else differs from
 
 from __future__ import annotations
 
+import importlib
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
+#: Imported before the server starts. workbench.ui and workbench.state are left to app.py: their
+#: st.cache_data functions must be created inside Streamlit's runtime.
+PRELOAD = (
+    "pyarrow",            # st.table's serializer, imported lazily by Streamlit
+    "crashcalc.case",     # numpy, scipy, pint and its unit registry
+    "crashcalc.seek",
+    "workbench.export",   # openpyxl
+    "workbench.plots",    # matplotlib
+    "workbench.sheets",   # pandas
+)
+
 
 def main(argv: list[str]) -> int:
     sys.path.insert(0, str(ROOT))
-    import pyarrow  # noqa: F401  (st.table's serializer, imported lazily by Streamlit)
-
-    import crashcalc.case  # noqa: F401  (numpy, scipy, pint and its unit registry)
-    import crashcalc.seek  # noqa: F401
-    import workbench.export  # noqa: F401  (openpyxl)
-    import workbench.plots  # noqa: F401  (matplotlib)
-    import workbench.sheets  # noqa: F401  (pandas)
+    for name in PRELOAD:
+        importlib.import_module(name)
     from streamlit.web import cli
-    # workbench.ui and workbench.state are left to app.py: their st.cache_data functions must be
-    # created inside Streamlit's runtime.
 
     sys.argv = ["streamlit", "run", str(ROOT / "app.py"), *argv]
     return cli.main()
