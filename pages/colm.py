@@ -10,18 +10,13 @@ ui.header("Point mass (COLM)", SLOT,
           "of linear momentum), with restitution, impulse, energy, \u0394V and PDOF: the sheet of Fig. 3 of "
           "Brach & Brach (2007).")
 case = state.cases()[SLOT]
-system = case.get("units", "US")
 
 # ------------------------------------------------------------------ inputs --
 with st.container(border=True):
     ui.case_name(case, SLOT)
     forms = st.columns(3)
     with forms[0]:
-        if system == "US":
-            ui.choice(SLOT, "size", "Vehicles given by", {"weight": "Weight W", "mass": "Mass m"},
-                      state.size_form(case), state.to_size_form)
-        else:
-            st.caption("SI: vehicles are given by their mass m.")
+        ui.size_choice(case, SLOT)
     with forms[1]:
         ui.choice(SLOT, "rest", "Travel to rest given as", {"xy": "x, y offsets", "polar": "Distance and direction"},
                   state.rest_form(case), state.to_rest_form)
@@ -34,10 +29,7 @@ with st.container(border=True):
             st.markdown(f"**Vehicle {i + 1}**")
             v = f"vehicles.{i}."
             ui.text(case, SLOT, v + "name", "Name")
-            if state.size_form(case) == "weight":
-                ui.number(case, SLOT, v + "weight", "Weight W")
-            else:
-                ui.number(case, SLOT, v + "mass", "Mass m")
+            ui.size_input(case, SLOT, v)
             ui.number(case, SLOT, v + "drag_factor", "Drag factor f")
             xy = st.columns(2)
             if state.rest_form(case) == "xy":

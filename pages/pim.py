@@ -11,18 +11,13 @@ ui.header("Planar impact (PIM)", SLOT,
           "ratio \u03bc \u2192 final velocities, yaw rates, energy loss, impulse, \u0394V and PDOF: the sheets "
           "of Figs. 8 and 10 of Brach & Brach (2007).")
 case = state.cases()[SLOT]
-system = case.get("units", "US")
 
 # ------------------------------------------------------------------ inputs --
 with st.container(border=True):
     ui.case_name(case, SLOT)
     forms = st.columns(4)
     with forms[0]:
-        if system == "US":
-            ui.choice(SLOT, "size", "Vehicles given by", {"weight": "Weight W", "mass": "Mass m"},
-                      state.size_form(case), state.to_size_form)
-        else:
-            st.caption("SI: vehicles are given by their mass m.")
+        ui.size_choice(case, SLOT)
     with forms[1]:
         ui.choice(SLOT, "inertia", "Yaw inertia given as", {"inertia": "Inertia I", "radius": "Gyration radius k"},
                   state.inertia_form(case), state.to_inertia_form)
@@ -40,10 +35,7 @@ with st.container(border=True):
             v = f"vehicles.{i}."
             ui.text(case, SLOT, v + "name", "Name")
             pair = st.columns(2)
-            if state.size_form(case) == "weight":
-                ui.number(case, SLOT, v + "weight", "Weight W", container=pair[0])
-            else:
-                ui.number(case, SLOT, v + "mass", "Mass m", container=pair[0])
+            ui.size_input(case, SLOT, v, container=pair[0])
             if state.inertia_form(case) == "inertia":
                 ui.number(case, SLOT, v + "yaw_inertia", "Yaw inertia I", container=pair[1])
             else:

@@ -249,16 +249,21 @@ def rest_form(case: dict) -> str:
     return "polar" if case["vehicles"][0].get("rest_distance") is not None else "xy"
 
 
+def _to_polar_or_xy(case: dict, form: str, xy: str, length: str, angle: str) -> None:
+    """Write each vehicle's ``xy`` pair as ``length`` and ``angle`` (form "polar"), or back (form "xy")."""
+    for veh in case["vehicles"]:
+        if form == "polar" and veh.get(xy) is not None:
+            x, y = veh.pop(xy)
+            veh[length] = float(math.hypot(x, y))
+            veh[angle] = float(direction(x, y))
+        elif form == "xy" and veh.get(length) is not None:
+            x, y = polar(veh.pop(length), veh.pop(angle, 0.0))
+            veh[xy] = [float(x), float(y)]
+
+
 def to_rest_form(case: dict, form: str) -> None:
     """Travel to rest as [x, y] or as distance and departure angle (crashcalc.geometry)."""
-    for veh in case["vehicles"]:
-        if form == "polar" and veh.get("rest") is not None:
-            x, y = veh.pop("rest")
-            veh["rest_distance"] = float(math.hypot(x, y))
-            veh["departure_angle"] = float(direction(x, y))
-        elif form == "xy" and veh.get("rest_distance") is not None:
-            x, y = polar(veh.pop("rest_distance"), veh.pop("departure_angle", 0.0))
-            veh["rest"] = [float(x), float(y)]
+    _to_polar_or_xy(case, form, "rest", "rest_distance", "departure_angle")
 
 
 def velocity_form(case: dict) -> str:
@@ -267,14 +272,7 @@ def velocity_form(case: dict) -> str:
 
 def to_velocity_form(case: dict, form: str) -> None:
     """Initial velocity as [vx, vy] or as speed and direction."""
-    for veh in case["vehicles"]:
-        if form == "polar" and veh.get("velocity") is not None:
-            x, y = veh.pop("velocity")
-            veh["speed"] = float(math.hypot(x, y))
-            veh["direction"] = float(direction(x, y))
-        elif form == "xy" and veh.get("speed") is not None:
-            x, y = polar(veh.pop("speed"), veh.pop("direction", 0.0))
-            veh["velocity"] = [float(x), float(y)]
+    _to_polar_or_xy(case, form, "velocity", "speed", "direction")
 
 
 def inertia_form(case: dict) -> str:

@@ -140,6 +140,23 @@ def _on_choice(slot: str, key: str, convert: Callable[[dict, str], None]) -> Non
 
 # ------------------------------------------------------------------ page parts --
 
+def size_choice(case: dict, slot: str) -> None:
+    """US: weight or mass, chosen by the user; SI: always mass (a weight in newtons invites kg mistakes)."""
+    if case.get("units", "US") == "US":
+        choice(slot, "size", "Vehicles given by", {"weight": "Weight W", "mass": "Mass m"},
+               state.size_form(case), state.to_size_form)
+    else:
+        st.caption("SI: vehicles are given by their mass m.")
+
+
+def size_input(case: dict, slot: str, vehicle: str, container=None) -> None:
+    """The weight or mass field of ``vehicle`` ("vehicles.0."), in the form chosen by :func:`size_choice`."""
+    if state.size_form(case) == "weight":
+        number(case, slot, vehicle + "weight", "Weight W", container=container)
+    else:
+        number(case, slot, vehicle + "mass", "Mass m", container=container)
+
+
 def header(title: str, slot: str | None, intro: str) -> None:
     state.require_app()
     st.html(TABLE_CSS)
