@@ -28,11 +28,11 @@ from . import checks as ck
 from .checks import Check
 from .geometry import cosd, norm, nt, nt_axes, sind, xy
 from .impact import edr_delta_v, impulse_direction, kinetic_energy, pdof, reduced_mass
-from .pointmass import (closing_message, energy_gain_check, low_speed_check, masses, ratio_checks,
-                        scalarize, stack2, vec2, with_nan)
+from .pointmass import (closing_message, energy_gain_check, low_speed_check, masses, nan_builders,
+                        ratio_checks, scalarize, stack2, vec2, with_nan)
 from .results import Energy, Impulse, PIMResult
 from .units import check_system, standard_gravity
-from .validation import number, pair
+from .validation import number, pair_numbers, vector_pairs
 
 
 # ---------------------------------------------------------------- relations --
@@ -172,11 +172,6 @@ def energy_split(mbar, A, B, C, v_rn, v_rt, Pn, Pt):
 
 # ---------------------------------------------------------------- worksheet --
 
-def _pair_num(field, value, **limits):
-    a, b = pair(field, value)
-    return number(f"{field}[0]", a, **limits), number(f"{field}[1]", b, **limits)
-
-
 def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=None, weight=None,
         yaw_inertia=None, radius_of_gyration=None, yaw_rate=(0.0, 0.0), impulse_ratio=None,
         impulse_ratio_pct=None, crush_angle=0.0, g=None, system: str = "SI",
@@ -238,17 +233,15 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
     if (yaw_inertia is None) == (radius_of_gyration is None):
         raise ValueError("yaw_inertia: give either yaw_inertia or radius_of_gyration, not both or neither")
     if yaw_inertia is not None:
-        I1, I2 = _pair_num("yaw_inertia", yaw_inertia, low=0, low_open=True)
+        I1, I2 = pair_numbers("yaw_inertia", yaw_inertia, low=0, low_open=True)
     else:
-        k1, k2 = _pair_num("radius_of_gyration", radius_of_gyration, low=0, low_open=True)
+        k1, k2 = pair_numbers("radius_of_gyration", radius_of_gyration, low=0, low_open=True)
         I1, I2 = m1 * k1 * k1, m2 * k2 * k2
-    h1, h2 = _pair_num("heading", heading)
-    d1, d2 = _pair_num("impact_distance", impact_distance, low=0)
-    phi1, phi2 = _pair_num("impact_angle", impact_angle)
-    (v1x, v1y), (v2x, v2y) = (pair(f"velocity[{k}]", v) for k, v in enumerate(pair("velocity", velocity)))
-    v1x, v1y = number("velocity[0][0]", v1x), number("velocity[0][1]", v1y)
-    v2x, v2y = number("velocity[1][0]", v2x), number("velocity[1][1]", v2y)
-    w1d, w2d = _pair_num("yaw_rate", yaw_rate)
+    h1, h2 = pair_numbers("heading", heading)
+    d1, d2 = pair_numbers("impact_distance", impact_distance, low=0)
+    phi1, phi2 = pair_numbers("impact_angle", impact_angle)
+    (v1x, v1y), (v2x, v2y) = vector_pairs("velocity", velocity)
+    w1d, w2d = pair_numbers("yaw_rate", yaw_rate)
     e = number("restitution", restitution, low=0, high=1)
     gam = number("crush_angle", crush_angle)
     if impulse_ratio is not None and impulse_ratio_pct is not None:
@@ -313,8 +306,7 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
         checks = _pim_checks(mu, mu0, r, loss, tangential, t0, v_rn, system, rot_share, W1, W2)
     warnings, flags = ck.collect(checks, valid)
 
-    nan = lambda x: scalarize(with_nan(x, bad))  # noqa: E731
-    nan2 = lambda a, b: with_nan(stack2(a, b), bad)  # noqa: E731
+    nan, nan2, _ = nan_builders(bad)
     return PIMResult(
         system=system, mass=stack2(m1, m2), yaw_inertia=stack2(I1, I2),
         radius_of_gyration_squared=stack2(I1 / m1, I2 / m2), heading=stack2(h1, h2),

@@ -25,8 +25,8 @@ from .geometry import cosd, direction, norm, nt, nt_axes, polar, sind, xy
 from .impact import (critical_point_mass_ratio, edr_delta_v, impulse_direction,
                      impulse_from_momentum, kinetic_energy, pdof, reduced_mass)
 from .results import COLMResult, Energy, Impulse, PointMassImpactResult
-from .units import check_system, speed_in, standard_gravity
-from .validation import number, pair
+from .units import check_system, label, speed_in, standard_gravity, to_display_speed
+from .validation import number, pair_numbers, vector_pairs
 
 
 # ---------------------------------------------------------------- relations --
@@ -163,10 +163,9 @@ def masses(mass, weight, g, field_prefix=""):
     if (mass is None) == (weight is None):
         raise ValueError(f"{field_prefix}mass: give either mass or weight for the vehicles, not both or neither")
     if mass is not None:
-        m1, m2 = pair("mass", mass)
-        return (number("mass[0]", m1, low=0, low_open=True), number("mass[1]", m2, low=0, low_open=True))
-    w1, w2 = pair("weight", weight)
-    return (number("weight[0]", w1, low=0, low_open=True) / g, number("weight[1]", w2, low=0, low_open=True) / g)
+        return pair_numbers("mass", mass, low=0, low_open=True)
+    w1, w2 = pair_numbers("weight", weight, low=0, low_open=True)
+    return w1 / g, w2 / g
 
 
 def stack2(a, b):
@@ -195,6 +194,14 @@ def with_nan(x, bad):
     return np.where(bad, np.nan, x)
 
 
+def nan_builders(bad):
+    """The three ways a worksheet hands out its outputs, each with NaN where ``bad``:
+    one value per case, per-vehicle pairs, and per-vehicle vectors."""
+    return (lambda x: scalarize(with_nan(x, bad)),
+            lambda a, b: with_nan(stack2(a, b), bad),
+            lambda *c: with_nan(vec2(*c), bad))
+
+
 def low_speed_limit(system: str) -> float:
     """20 mph in the system's speed unit: below this closing speed tire forces matter."""
     return speed_in(system, 20.0, "mph")
@@ -203,9 +210,7 @@ def low_speed_limit(system: str) -> float:
 def low_speed_check(closing, system, where):
     """The closing-speed check shared by the worksheets; ``where`` is "at C" or ""."""
     limit = low_speed_limit(system)
-    unit = "ft/s" if system == "US" else "m/s"
-    disp = "mph" if system == "US" else "km/h"
-    from .units import to_display_speed
+    unit, disp = label("speed", system), label("speed_display", system)
     return Check(
         "low_closing_speed", np.abs(closing) < limit,
         lambda i: (f"Closing speed{where} is {abs(ck.at(closing, i)):.2f} {unit} "
@@ -243,7 +248,7 @@ def ratio_checks(mu, mu_c, name="μc"):
 
 
 def closing_message(v_rn, system, where=""):
-    unit = "ft/s" if system == "US" else "m/s"
+    unit = label("speed", system)
     return lambda i: (f"not closing{where}: the normal relative velocity v_rn = {ck.at(v_rn, i):.3f} {unit} "
                       "is not negative, so the vehicles are not approaching each other along n. "
                       "n must point from vehicle 1 into vehicle 2: check the crush angle Gamma "
@@ -304,33 +309,23 @@ def colm(*, drag_factor, approach_angle, mass=None, weight=None, rest=None, rest
     system = check_system(system)
     g = number("g", standard_gravity(system) if g is None else g, low=0, low_open=True)
     m1, m2 = masses(mass, weight, g)
-    f1, f2 = pair("drag_factor", drag_factor)
-    f1 = number("drag_factor[0]", f1, low=0, high=2, low_open=True)
-    f2 = number("drag_factor[1]", f2, low=0, high=2, low_open=True)
-    th1, th2 = pair("approach_angle", approach_angle)
-    th1, th2 = number("approach_angle[0]", th1), number("approach_angle[1]", th2)
-    h1, h2 = (th1, th2) if heading is None else pair("heading", heading)
-    h1, h2 = number("heading[0]", h1), number("heading[1]", h2)
+    f1, f2 = pair_numbers("drag_factor", drag_factor, low=0, high=2, low_open=True)
+    th1, th2 = pair_numbers("approach_angle", approach_angle)
+    h1, h2 = (th1, th2) if heading is None else pair_numbers("heading", heading)
     gam = number("crush_angle", crush_angle)
     if (rest is None) == (rest_distance is None):
         raise ValueError("rest: give the travel to rest either as rest=((x1, y1), (x2, y2)) "
                          "or as rest_distance and departure_angle_deg, not both or neither")
     if rest is not None:
-        (x1, y1), (x2, y2) = (pair(f"rest[{k}]", r) for k, r in enumerate(pair("rest", rest)))
-        x1, y1 = number("rest[0][0]", x1), number("rest[0][1]", y1)
-        x2, y2 = number("rest[1][0]", x2), number("rest[1][1]", y2)
+        (x1, y1), (x2, y2) = vector_pairs("rest", rest)
         d1, d2 = travel_distance(x1, y1), travel_distance(x2, y2)           # Eq. (1)-(2)
         phi1, phi2 = departure_angle(x1, y1), departure_angle(x2, y2)
     else:
-        d1, d2 = pair("rest_distance", rest_distance)
-        d1 = number("rest_distance[0]", d1, low=0)
-        d2 = number("rest_distance[1]", d2, low=0)
+        d1, d2 = pair_numbers("rest_distance", rest_distance, low=0)
         if departure_angle_deg is None:
             raise ValueError("departure_angle_deg: required with rest_distance")
-        phi1, phi2 = pair("departure_angle_deg", departure_angle_deg)
-        phi1, phi2 = number("departure_angle_deg[0]", phi1), number("departure_angle_deg[1]", phi2)
-    rot1, rot2 = (0.0, 0.0) if rotation is None else pair("rotation", rotation)
-    rot1, rot2 = number("rotation[0]", rot1), number("rotation[1]", rot2)
+        phi1, phi2 = pair_numbers("departure_angle_deg", departure_angle_deg)
+    rot1, rot2 = pair_numbers("rotation", (0.0, 0.0) if rotation is None else rotation)
 
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         V1, V2 = skid_to_stop_speed(d1, f1, g), skid_to_stop_speed(d2, f2, g)   # Eq. (3)-(4)
@@ -384,9 +379,7 @@ def colm(*, drag_factor, approach_angle, mass=None, weight=None, rest=None, rest
                               v1, v2, rot1, rot2)
     warnings, flags = ck.collect(checks, valid)
 
-    nan = lambda x: scalarize(with_nan(x, bad))  # noqa: E731
-    nan2 = lambda a, b: with_nan(stack2(a, b), bad)  # noqa: E731
-    nanv = lambda *c: with_nan(vec2(*c), bad)  # noqa: E731
+    nan, nan2, nanv = nan_builders(bad)
     return COLMResult(
         system=system, mass=stack2(m1, m2), gravity=scalarize(g), crush_angle=scalarize(gam),
         drag_factor=stack2(f1, f2),
@@ -430,7 +423,7 @@ def _colm_checks(e, mu, mu_c, loss, t0, v_rn, system, amplification, parallel, t
                 (lambda i, v=v, k=k: (f"Vehicle {k} impact speed v{k} = {ck.at(v, i):.2f} is negative: the momentum "
                                       f"balance needs vehicle {k} moving opposite to its stated approach direction. "
                                       "Check the approach angles and the rest positions.")),
-                f"a negative impact speed: a vehicle moving opposite to its approach direction.")
+                "a negative impact speed: a vehicle moving opposite to its approach direction.")
           for k, v in ((1, v1), (2, v2))],
         Check("significant_rotation", (np.abs(rot1) > ck.ROTATION_WARN_DEG) | (np.abs(rot2) > ck.ROTATION_WARN_DEG),
               lambda i: (f"The vehicles rotate {ck.at(rot1, i):g} and {ck.at(rot2, i):g} deg from separation to rest. "
@@ -482,13 +475,10 @@ def impact(*, velocity, restitution, mass=None, weight=None, impulse_ratio=None,
     system = check_system(system)
     g = number("g", standard_gravity(system) if g is None else g, low=0, low_open=True)
     m1, m2 = masses(mass, weight, g)
-    (v1x, v1y), (v2x, v2y) = (pair(f"velocity[{k}]", v) for k, v in enumerate(pair("velocity", velocity)))
-    v1x, v1y = number("velocity[0][0]", v1x), number("velocity[0][1]", v1y)
-    v2x, v2y = number("velocity[1][0]", v2x), number("velocity[1][1]", v2y)
+    (v1x, v1y), (v2x, v2y) = vector_pairs("velocity", velocity)
     e = number("restitution", restitution, low=0, high=1)
     gam = number("crush_angle", crush_angle)
-    h1, h2 = (direction(v1x, v1y), direction(v2x, v2y)) if heading is None else pair("heading", heading)
-    h1, h2 = number("heading[0]", h1), number("heading[1]", h2)
+    h1, h2 = pair_numbers("heading", (direction(v1x, v1y), direction(v2x, v2y)) if heading is None else heading)
     if impulse_ratio is not None and impulse_ratio_pct is not None:
         raise ValueError("impulse_ratio: give impulse_ratio or impulse_ratio_pct, not both")
 
@@ -527,9 +517,7 @@ def impact(*, velocity, restitution, mass=None, weight=None, impulse_ratio=None,
     with np.errstate(all="ignore"):
         checks = [*ratio_checks(mu, mu_c), energy_gain_check(loss, t0), low_speed_check(v_rn, system, "")]
     warnings, flags = ck.collect(checks, valid)
-    nan = lambda x: scalarize(with_nan(x, bad))  # noqa: E731
-    nan2 = lambda a, b: with_nan(stack2(a, b), bad)  # noqa: E731
-    nanv = lambda *c: with_nan(vec2(*c), bad)  # noqa: E731
+    nan, nan2, nanv = nan_builders(bad)
     return PointMassImpactResult(
         system=system, mass=stack2(m1, m2), crush_angle=scalarize(gam), heading=stack2(h1, h2),
         initial_velocity=vec2(v1x, v1y, v2x, v2y), initial_velocity_nt=vec2(v1n, v1t, v2n, v2t),

@@ -104,3 +104,14 @@ def pair(field: str, value) -> tuple:
     except (TypeError, ValueError):
         raise ValueError(f"{field}: must give one value per vehicle, as (vehicle 1, vehicle 2); got {value!r}") from None
     return first, second
+
+
+def pair_numbers(field: str, value, **limits) -> tuple[np.ndarray, np.ndarray]:
+    """A per-vehicle input ``(vehicle 1, vehicle 2)``, each part checked by :func:`number` as ``field[k]``."""
+    first, second = pair(field, value)
+    return number(f"{field}[0]", first, **limits), number(f"{field}[1]", second, **limits)
+
+
+def vector_pairs(field: str, value) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """A per-vehicle vector ``((x1, y1), (x2, y2))``, each component checked as ``field[k][j]``."""
+    return tuple(pair_numbers(f"{field}[{k}]", part) for k, part in enumerate(pair(field, value)))
