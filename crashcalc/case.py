@@ -313,28 +313,22 @@ def _colm_kwargs(r: _Reader, g) -> dict:
     th = [r.veh(i, "approach_angle", True) for i in (0, 1)]
     kw = dict(mass=tuple(m), drag_factor=tuple(f), approach_angle=tuple(th), g=g, system=r.system,
               crush_angle=r.top("crush_angle"))
-    rests, dists, deps = [], [], []
+    travel = []                                   # per vehicle: ("rest", [x, y]) or ("polar", (d, phi))
     for i in (0, 1):
         key, val = r.either(i, "rest", "rest_distance")
         if key == "rest":
-            rests.append(val)
             if r.case["vehicles"][i].get("departure_angle") is not None:
                 raise ValueError(f"vehicles.{i}.departure_angle: give it with rest_distance, not with rest")
+            travel.append(("rest", val))
         else:
-            dists.append(val)
-            deps.append(r.veh(i, "departure_angle", True))
-    if rests and dists:
-        # mixed forms: express both as x, y offsets
+            travel.append(("polar", (val, r.veh(i, "departure_angle", True))))
+    forms = {form for form, _ in travel}
+    if forms == {"polar"}:
+        kw["rest_distance"] = tuple(d for _, (d, _) in travel)
+        kw["departure_angle_deg"] = tuple(a for _, (_, a) in travel)
+    else:                                         # x, y offsets (mixed forms are written as offsets too)
         from .geometry import polar
-        pts = []
-        for i in (0, 1):
-            key, val = r.either(i, "rest", "rest_distance")
-            pts.append(val if key == "rest" else polar(val, r.veh(i, "departure_angle", True)))
-        kw["rest"] = tuple(pts)
-    elif rests:
-        kw["rest"] = tuple(rests)
-    else:
-        kw["rest_distance"], kw["departure_angle_deg"] = tuple(dists), tuple(deps)
+        kw["rest"] = tuple(val if form == "rest" else polar(*val) for form, val in travel)
     heads = [r.veh(i, "heading") for i in (0, 1)]
     kw["heading"] = tuple(h if h is not None else t for h, t in zip(heads, th))
     kw["rotation"] = tuple(r.veh(i, "rotation") for i in (0, 1))
@@ -475,16 +469,20 @@ def result_dict(result, system: str) -> dict:
     return d
 
 
+def body_dict(prep: Prepared, result) -> dict:
+    """The result part of a report (numpy values kept): one result dict, or colm, pim and both warnings."""
+    if prep.method != "compare":
+        return result_dict(result, prep.system)
+    body = {"colm": result_dict(result["colm"], prep.system), "pim": result_dict(result["pim"], prep.system)}
+    body["warnings"] = ([dict(w, source="colm") for w in body["colm"]["warnings"]]
+                        + [dict(w, source="pim") for w in body["pim"]["warnings"]])
+    return body
+
+
 def report(prep: Prepared, result) -> dict:
     """JSON-ready report of a solved case."""
     head = {"name": prep.name, "method": prep.method, "units": prep.system, "unit_labels": unit_labels(prep.system)}
-    if prep.method == "compare":
-        body = {"colm": result_dict(result["colm"], prep.system), "pim": result_dict(result["pim"], prep.system)}
-        body["warnings"] = ([dict(w, source="colm") for w in body["colm"]["warnings"]]
-                            + [dict(w, source="pim") for w in body["pim"]["warnings"]])
-    else:
-        body = result_dict(result, prep.system)
-    return _plain({**head, **body})
+    return _plain({**head, **body_dict(prep, result)})
 
 
 def unit_labels(system: str) -> dict:

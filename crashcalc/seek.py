@@ -80,9 +80,7 @@ def _evaluate(case: dict, vary: str, target: str, values: np.ndarray) -> tuple[n
     cs.set_path(trial, vary, np.asarray(values, dtype=float))
     prep = cs.prepare(trial)
     res = cs.run(prep, invalid="mask")
-    rep = cs.result_dict(res, prep.system) if prep.method != "compare" else {
-        "colm": cs.result_dict(res["colm"], prep.system), "pim": cs.result_dict(res["pim"], prep.system)}
-    out = _output(rep, target)
+    out = _output(cs.body_dict(prep, res), target)
     valid = res["pim"].valid & res["colm"].valid if prep.method == "compare" else res.valid
     if out.ndim and out.shape[0] == 2 and out.ndim > np.ndim(values):
         raise ValueError(f"--target {target}: has one value per vehicle; name one, e.g. {target}.0")
