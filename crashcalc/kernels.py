@@ -61,32 +61,31 @@ class _Fallback(Exception):
 
 def _compile():
     """The numba kernel, compiled (or loaded from numba's on-disk cache) on first use."""
-    global _KERNEL, _sind_j, _cosd_j, _sign_j, _outside_j
+    global _KERNEL, _sincosd_j, _sign_j, _outside_j
     if _KERNEL is None:
         import numba
 
-        opts = dict(cache=True, error_model="numpy")          # x / 0 is inf or NaN, as in numpy
-        _sind_j = numba.njit(inline="always", **opts)(_sind)
-        _cosd_j = numba.njit(inline="always", **opts)(_cosd)
+        opts = {"cache": True, "error_model": "numpy"}          # x / 0 is inf or NaN, as in numpy
+        _sincosd_j = numba.njit(inline="always", **opts)(_sincosd)
         _sign_j = numba.njit(inline="always", **opts)(_sign)
         _outside_j = numba.njit(inline="always", **opts)(_outside)
         _KERNEL = numba.njit(nogil=True, **opts)(_loop)
     return _KERNEL
 
 
-_sind_j = _cosd_j = _sign_j = _outside_j = None     # the jitted helpers (set by _compile; _loop calls them)
+_sincosd_j = _sign_j = _outside_j = None     # the jitted helpers (set by _compile; _loop calls them)
 
 
-def _sind(a):
-    """crashcalc.geometry.sind on one float."""
-    a = np.fmod(a, 360.0)
-    return 0.0 if a == 0.0 or abs(a) == 180.0 else math.sin(a * (math.pi / 180.0))
-
-
-def _cosd(a):
-    """crashcalc.geometry.cosd on one float."""
-    a = abs(np.fmod(a, 360.0))
-    return 0.0 if a == 90.0 or a == 270.0 else math.cos(a * (math.pi / 180.0))
+def _sincosd(a):
+    """(sind, cosd) of one angle with one reduction: fmod(a, 360) is a itself when |a| < 360, so the
+    common case skips the fmod call; the results are those of
+    crashcalc.geometry.sind and cosd on one float."""
+    if not -360.0 < a < 360.0:
+        a = np.fmod(a, 360.0)
+    s = 0.0 if a == 0.0 or abs(a) == 180.0 else math.sin(a * (math.pi / 180.0))
+    b = abs(a)
+    c = 0.0 if b == 90.0 or b == 270.0 else math.cos(b * (math.pi / 180.0))
+    return s, c
 
 
 def _outside(fwd, lat, L, W, out_share, in_share):
@@ -123,14 +122,16 @@ def _loop(x, kind, consts, want, out, flags, status):
         w1d, w2d, gam, e, value = x[14, i], x[15, i], x[16, i], x[17, i], x[18, i]
         w1, w2 = w1d * deg, w2d * deg
         a1, a2 = h1 + phi1 - gam, h2 + phi2 - gam                       # lever arms (Appendix B)
-        d_c, d_d = -(d1 * _sind_j(a1)), -(d1 * _cosd_j(a1))
-        d_a, d_b = d2 * _sind_j(a2), d2 * _cosd_j(a2)
+        s1, c1 = _sincosd_j(a1)
+        s2, c2 = _sincosd_j(a2)
+        d_c, d_d = -(d1 * s1), -(d1 * c1)
+        d_a, d_b = d2 * s2, d2 * c2
         mbar = m1 * m2 / (m1 + m2)                                      # Eq. (13)
         A = 1.0 + mbar * (d_c * d_c / I1 + d_a * d_a / I2)
         B = mbar * (d_c * d_d / I1 + d_a * d_b / I2)
         C = mbar * (d_d * d_d / I1 + d_b * d_b / I2)
         D = 1.0 + C
-        c, s = _cosd_j(gam), _sind_j(gam)
+        s, c = _sincosd_j(gam)
         sp1, sp2 = math.sqrt(v1x * v1x + v1y * v1y), math.sqrt(v2x * v2x + v2y * v2y)
         v1n, v1t = v1x * c + v1y * s, -v1x * s + v1y * c
         v2n, v2t = v2x * c + v2y * s, -v2x * s + v2y * c
@@ -183,26 +184,25 @@ def _loop(x, kind, consts, want, out, flags, status):
         W1d, W2d = W1 * rad, W2 * rad
         Sp1, Sp2 = math.sqrt(V1x * V1x + V1y * V1y), math.sqrt(V2x * V2x + V2y * V2y)
         loss_pct = 100.0 * loss / t0
-        # every output finite (finite_outputs): v * 0 is 0 for a finite v, NaN for inf or NaN, never overflows
-        z = 0.0
-        z += (m1) * 0.0 + (m2) * 0.0 + (I1) * 0.0 + (I2) * 0.0
-        z += (I1 / m1) * 0.0 + (I2 / m2) * 0.0 + (mbar) * 0.0 + (d_a) * 0.0
-        z += (d_b) * 0.0 + (d_c) * 0.0 + (d_d) * 0.0 + (d_c - mu * d_d) * 0.0
-        z += (d_a - mu * d_b) * 0.0 + (A) * 0.0 + (B) * 0.0 + (C) * 0.0
-        z += (D) * 0.0 + (q) * 0.0 + (r) * 0.0 + (mu0) * 0.0
-        z += (mu) * 0.0 + (pct) * 0.0 + (v1n) * 0.0 + (v1t) * 0.0
-        z += (v2n) * 0.0 + (v2t) * 0.0 + (v1n + d_c * w1) * 0.0 + (v1t - d_d * w1) * 0.0
-        z += (v2n - d_a * w2) * 0.0 + (v2t + d_b * w2) * 0.0 + (V1x) * 0.0 + (V1y) * 0.0
-        z += (V2x) * 0.0 + (V2y) * 0.0 + (V1n) * 0.0 + (V1t) * 0.0
-        z += (V2n) * 0.0 + (V2t) * 0.0 + (V1n + d_c * W1) * 0.0 + (V1t - d_d * W1) * 0.0
-        z += (V2n - d_a * W2) * 0.0 + (V2t + d_b * W2) * 0.0 + (W1d) * 0.0 + (W2d) * 0.0
-        z += (W1d - w1d) * 0.0 + (W2d - w2d) * 0.0 + (px) * 0.0 + (py) * 0.0
-        z += (Pn) * 0.0 + (Pt) * 0.0 + (pmag) * 0.0 + (t0) * 0.0
-        z += (t1) * 0.0 + (loss) * 0.0 + (loss_pct) * 0.0 + (normal) * 0.0
-        z += (tangential) * 0.0 + (100.0 * normal / t0) * 0.0 + (100.0 * tangential / t0) * 0.0 + (lo) * 0.0
-        z += (hi) * 0.0 + (total - hi) * 0.0 + (total - lo) * 0.0 + (rot_f) * 0.0
-        z += (dv1) * 0.0 + (dv2) * 0.0 + (sp1) * 0.0 + (sp2) * 0.0
-        z += (Sp1) * 0.0 + (Sp2) * 0.0           # (the impact point d cos phi, d sin phi is finite with d)
+        # every output finite (finite_outputs): v * 0 is 0 for a finite v, NaN for inf or NaN, never overflows;
+        # eight independent sums, so the check is not one long chain of dependent additions
+        z0 = ((m1) * 0.0 + (d_b) * 0.0 + (D) * 0.0 + (v2n) * 0.0 + (V2x) * 0.0 + (V2n - d_a * W2) * 0.0
+              + (Pn) * 0.0 + (tangential) * 0.0 + (dv1) * 0.0)
+        z1 = ((m2) * 0.0 + (d_c) * 0.0 + (q) * 0.0 + (v2t) * 0.0 + (V2y) * 0.0 + (V2t + d_b * W2) * 0.0
+              + (Pt) * 0.0 + (100.0 * normal / t0) * 0.0 + (dv2) * 0.0)
+        z2 = ((I1) * 0.0 + (d_d) * 0.0 + (r) * 0.0 + (v1n + d_c * w1) * 0.0 + (V1n) * 0.0 + (W1d) * 0.0
+              + (pmag) * 0.0 + (100.0 * tangential / t0) * 0.0 + (sp1) * 0.0)
+        z3 = ((I2) * 0.0 + (d_c - mu * d_d) * 0.0 + (mu0) * 0.0 + (v1t - d_d * w1) * 0.0 + (V1t) * 0.0
+              + (W2d) * 0.0 + (t0) * 0.0 + (lo) * 0.0 + (sp2) * 0.0)
+        z4 = ((I1 / m1) * 0.0 + (d_a - mu * d_b) * 0.0 + (mu) * 0.0 + (v2n - d_a * w2) * 0.0 + (V2n) * 0.0
+              + (W1d - w1d) * 0.0 + (t1) * 0.0 + (hi) * 0.0 + (Sp1) * 0.0)
+        z5 = ((I2 / m2) * 0.0 + (A) * 0.0 + (pct) * 0.0 + (v2t + d_b * w2) * 0.0 + (V2t) * 0.0 + (W2d - w2d) * 0.0
+              + (loss) * 0.0 + (total - hi) * 0.0 + (Sp2) * 0.0)
+        z6 = ((mbar) * 0.0 + (B) * 0.0 + (v1n) * 0.0 + (V1x) * 0.0 + (V1n + d_c * W1) * 0.0 + (px) * 0.0
+              + (loss_pct) * 0.0 + (total - lo) * 0.0)
+        z7 = ((d_a) * 0.0 + (C) * 0.0 + (v1t) * 0.0 + (V1y) * 0.0 + (V1t - d_d * W1) * 0.0 + (py) * 0.0
+              + (normal) * 0.0 + (rot_f) * 0.0)
+        z = ((z0 + z1) + (z2 + z3)) + ((z4 + z5) + (z6 + z7))
         ok = z == 0.0
         if not ok or (V1x == 0.0 and V1y == 0.0) or (V2x == 0.0 and V2y == 0.0):
             status[i] = 2                                               # non_finite / undefined direction
@@ -216,9 +216,14 @@ def _loop(x, kind, consts, want, out, flags, status):
         flags[4, i] = math.sqrt(v_rn * v_rn + v_rt * v_rt) < low
         flags[5, i] = rot_f / t1 > share
         flags[6, i] = abs(sp1) > vmax or abs(sp2) > vmax or m1 < mlo or m1 > mhi or m2 < mlo or m2 > mhi
-        off1 = _outside_j(d1 * _cosd_j(phi1), d1 * _sind_j(phi1), x[19, i], x[20, i], out_share, in_share)
-        off2 = _outside_j(d2 * _cosd_j(phi2), d2 * _sind_j(phi2), x[21, i], x[22, i], out_share, in_share)
-        flags[7, i] = off1 or off2
+        off = False
+        if not math.isnan(x[19, i]):
+            sp, cp = _sincosd_j(phi1)
+            off = _outside_j(d1 * cp, d1 * sp, x[19, i], x[20, i], out_share, in_share)
+        if not off and not math.isnan(x[21, i]):
+            sp, cp = _sincosd_j(phi2)
+            off = _outside_j(d2 * cp, d2 * sp, x[21, i], x[22, i], out_share, in_share)
+        flags[7, i] = off
         # the wanted outputs, in the slots of _SLOTS
         if want[0]:
             out[0, i] = V1x
