@@ -270,6 +270,8 @@ def collect(checks: list[Check], valid: np.ndarray | None = None) -> tuple[tuple
 
 def at(a, idx: tuple) -> float:
     """Element ``idx`` of the broadcast of ``a`` (numpy right-aligns shapes), as float."""
+    if type(a) is float or type(a) is np.float64:       # one case's value (the scalar fast paths): no array
+        return float(a)
     arr = np.asarray(a)
     if arr.ndim == 0:
         return float(arr)

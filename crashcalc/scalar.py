@@ -26,6 +26,7 @@ the same values, so the messages are the general path's own.
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import math
 
@@ -34,7 +35,7 @@ import numpy as np
 from . import checks as ck
 from . import geometry
 from .results import COLMResult, Energy, Impulse, LeverArms, PIMResult
-from .units import label, quantity_in, speed_in, standard_gravity
+from .units import quantity_in, speed_in, standard_gravity
 
 #: as crashcalc.pointmass.DIRECTION_UNDEFINED (imported from there at first use would cost a lookup per call)
 DIRECTION_UNDEFINED = {"direction": "a vehicle at rest after the impact has no direction of travel"}
@@ -91,6 +92,12 @@ def _two(x):
 
 
 def _nums(x, low=None, high=None, low_open=False) -> tuple[float, float]:
+    if (type(x) is tuple or type(x) is list) and len(x) == 2:          # the common case, checked inline
+        a, b = x
+        if type(a) is float and type(b) is float and math.isfinite(a) and math.isfinite(b) \
+                and (low is None or ((a > low and b > low) if low_open else (a >= low and b >= low))) \
+                and (high is None or (a <= high and b <= high)):
+            return a, b
     a, b = _two(x)
     return _num(a, low, high, low_open), _num(b, low, high, low_open)
 
@@ -122,8 +129,23 @@ def cosd(a: float) -> float:
     return 0.0 if a == 90.0 or a == 270.0 else math.cos(a * _DEG)
 
 
+def sincosd(a: float) -> tuple[float, float]:
+    """(:func:`sind`, :func:`cosd`) of one angle, reduced once: fmod(a, 360) is a itself when |a| < 360."""
+    if not -360.0 < a < 360.0:
+        a = math.fmod(a, 360.0)
+    b = abs(a)
+    return (0.0 if a == 0.0 or b == 180.0 else math.sin(a * _DEG)), \
+        (0.0 if b == 90.0 or b == 270.0 else math.cos(b * _DEG))
+
+
 def _atan2_deg(y: float, x: float) -> float:
     return float(np.arctan2(y, x)) * _RAD
+
+
+def _atan2_deg3(y0: float, x0: float, y1: float, x1: float, y2: float, x2: float) -> tuple[float, float, float]:
+    """Three :func:`_atan2_deg` in one numpy call (numpy's per-call cost is most of one)."""
+    a, b, c = np.arctan2((y0, y1, y2), (x0, x1, x2)).tolist()
+    return a * _RAD, b * _RAD, c * _RAD
 
 
 def _finite(values: tuple) -> bool:
@@ -228,8 +250,10 @@ def _solve(heading, impact_distance, impact_angle, velocity, restitution, mass, 
     w1, w2 = w1d * _DEG, w2d * _DEG
 
     a1, a2 = h1 + phi1 - gam, h2 + phi2 - gam                                 # lever arms (Appendix B)
-    d_c, d_d = -(d1 * sind(a1)), -(d1 * cosd(a1))
-    d_a, d_b = d2 * sind(a2), d2 * cosd(a2)
+    s1, c1 = sincosd(a1)
+    s2, c2 = sincosd(a2)
+    d_c, d_d = -(d1 * s1), -(d1 * c1)
+    d_a, d_b = d2 * s2, d2 * c2
     if fixed2:                                                                # m2, I2 -> infinity
         mbar = m1
         A, B, C = 1.0 + m1 * d_c * d_c / I1, m1 * d_c * d_d / I1, m1 * d_d * d_d / I1
@@ -239,7 +263,7 @@ def _solve(heading, impact_distance, impact_angle, velocity, restitution, mass, 
         B = mbar * (d_c * d_d / I1 + d_a * d_b / I2)
         C = mbar * (d_d * d_d / I1 + d_b * d_b / I2)
     D = 1.0 + C
-    c, s = cosd(gam), sind(gam)
+    s, c = sincosd(gam)
     sp1, sp2 = math.sqrt(v1x * v1x + v1y * v1y), math.sqrt(v2x * v2x + v2y * v2y)
     v1n, v1t = v1x * c + v1y * s, -v1x * s + v1y * c
     v2n, v2t = v2x * c + v2y * s, -v2x * s + v2y * c
@@ -275,7 +299,12 @@ def _solve(heading, impact_distance, impact_angle, velocity, restitution, mass, 
     V1x, V1y = V1n * c - V1t * s, V1n * s + V1t * c
     V2x, V2y = V2n * c - V2t * s, V2n * s + V2t * c
     px, py = Pn * c - Pt * s, Pn * s + Pt * c
-    pmag, alpha = math.sqrt(px * px + py * py), _atan2_deg(py, px)
+    pmag = math.sqrt(px * px + py * py)
+    alpha, dir1, dir2 = _atan2_deg3(py, px, V1y, V1x, V2y, V2x)
+    if V1x == 0 and V1y == 0:                   # a vehicle at rest after impact: no direction of travel
+        dir1 = math.nan
+    if fixed2 or (V2x == 0 and V2y == 0):
+        dir2 = math.nan
     ke0_1 = 0.5 * m1 * (v1x * v1x + v1y * v1y) + 0.5 * I1 * w1 * w1
     if fixed2:
         t0 = ke0_1
@@ -296,12 +325,11 @@ def _solve(heading, impact_distance, impact_angle, velocity, restitution, mass, 
     pd1 = (h1 + 180.0 - alpha + 180.0) % 360.0 - 180.0                        # pdof
     pd2 = (h2 + 180.0 - (alpha + 180.0) + 180.0) % 360.0 - 180.0
     rot_share = rot_f / t1 if t1 != 0 else math.nan     # t1 = 0: both at rest, no yaw (0/0, as numpy)
-    fwd1, lat1 = d1 * cosd(phi1), d1 * sind(phi1)
-    fwd2, lat2 = d2 * cosd(phi2), d2 * sind(phi2)
+    s1, c1 = sincosd(phi1)
+    s2, c2 = sincosd(phi2)
+    fwd1, lat1, fwd2, lat2 = d1 * c1, d1 * s1, d2 * c2, d2 * s2
     d_e, d_f = d_c - mu * d_d, d_a - mu * d_b
     W1d, W2d = W1 * _RAD, W2 * _RAD
-    dir1 = _atan2_deg(V1y, V1x) if (V1x != 0 or V1y != 0) else math.nan
-    dir2 = math.nan if fixed2 else _atan2_deg(V2y, V2x) if (V2x != 0 or V2y != 0) else math.nan
     c_init = (v1n + d_c * w1, v1t - d_d * w1, v2n - d_a * w2, v2t + d_b * w2)      # v_C = v + w x r, n-t
     c_final = (V1n + d_c * W1, V1t - d_d * W1, V2n - d_a * W2, V2t + d_b * W2)
     Sp1, Sp2 = math.sqrt(V1x * V1x + V1y * V1y), math.sqrt(V2x * V2x + V2y * V2y)
@@ -318,52 +346,50 @@ def _solve(heading, impact_distance, impact_angle, velocity, restitution, mass, 
     # warnings (the masks of planar._pim_checks and its helpers, judged on floats)
     tol = ck.RATIO_TOLERANCE
     opposite = _sign(mu) * _sign(mu0) < 0 and abs(mu) > 1e-12
-    vmax = speed_in(system, ck.PLAUSIBLE_SPEED_MPH, "mph")
-    mlo, mhi = (quantity_in(system, "mass", w, "lb") for w in ck.PLAUSIBLE_WEIGHT_LB)
+    slow, vmax, mlo, mhi = _limits(system)
     fired = ((abs(mu) > abs(mu0) * (1 + tol) + 1e-12) and not opposite, opposite,
              loss < -1e-9 * abs(t0), tangential < -1e-9 * abs(t0),
-             math.sqrt(v_rn * v_rn + v_rt * v_rt) < speed_in(system, 20.0, "mph"),
+             math.sqrt(v_rn * v_rn + v_rt * v_rt) < slow,
              rot_share > ck.ROTATION_ENERGY_SHARE,
              abs(sp1) > vmax or abs(sp2) > vmax or m1 < mlo or m1 > mhi or (not fixed2 and (m2 < mlo or m2 > mhi)),
              _outline(((fwd1, lat1), (fwd2, lat2)), length, width, fixed2))
     if any(fired):
-        warnings, flags = _general_warnings(dict(
-            mu=mu, mu0=mu0, r=r, loss=loss, tangential=tangential, t0=t0, v_rn=v_rn, v_rt=v_rt, system=system,
-            rot_share=rot_share, W1=W1, W2=W2, m1=m1, m2=m2, fixed2=fixed2, sp1=sp1, sp2=sp2, fwd1=fwd1, lat1=lat1,
-            fwd2=fwd2, lat2=lat2, length=length, width=width), fired)
+        warnings, flags = _general_warnings(_PimValues(
+            mu, mu0, r, loss, tangential, t0, v_rn, v_rt, system, rot_share, W1, W2, m1, m2, fixed2, sp1, sp2,
+            fwd1, lat1, fwd2, lat2, length, width), fired)
     else:
-        warnings, flags = (), dict.fromkeys(_PIM_CODES, np.False_)
+        warnings, flags = (), _NO_PIM_FLAGS.copy()
     flags["undefined_value"] = np.array(undefined)
     if undefined:                   # as results.finite_outputs names it
         warnings += (ck.PhysicalWarning("undefined_value", f"direction is undefined (0/0) for this case: "
                                         f"{DIRECTION_UNDEFINED['direction']}. It is shown as n/a.", 1),)
-    f64, arr = np.float64, np.array
+    # the pair and 2 x 2 fields as views of one array (one numpy call instead of 27; the views do not overlap)
+    a = np.array((m1, m2, I1, I2, I1 / m1, math.nan if fixed2 else I2 / m2, h1, h2, d1, d2, phi1, phi2,   # 0-11
+                  fwd1, lat1, fwd2, lat2, v_rn, v_rt, v1x, v1y, v2x, v2y, v1n, v1t, v2n, v2t, *c_init,    # 12-29
+                  sp1, sp2, w1d, w2d, V1x, V1y, V2x, V2y, V1n, V1t, V2n, V2t, *c_final, Sp1, Sp2,         # 30-47
+                  dir1, dir2, W1d, W2d, W1d - w1d, W2d - w2d, lo, hi, total - hi, total - lo,             # 48-57
+                  dv1, dv2, pd1, pd2, edr1, edr2))                                                    # 58-63
+    f64, two = np.float64, (2, 2)
     return _record(
         PIMResult,
-        system=system, mass=arr([m1, m2]), yaw_inertia=arr([I1, I2]),
-        radius_of_gyration_squared=arr([I1 / m1, math.nan if fixed2 else I2 / m2]), heading=arr([h1, h2]),
-        impact_distance=arr([d1, d2]), impact_angle=arr([phi1, phi2]),
-        impact_point=arr([[fwd1, lat1], [fwd2, lat2]]), crush_angle=f64(gam), reduced_mass=f64(mbar),
+        system=system, mass=a[0:2], yaw_inertia=a[2:4], radius_of_gyration_squared=a[4:6], heading=a[6:8],
+        impact_distance=a[8:10], impact_angle=a[10:12], impact_point=a[12:16].reshape(two),
+        crush_angle=f64(gam), reduced_mass=f64(mbar),
         lever_arms=_record(LeverArms, a=f64(d_a), b=f64(d_b), c=f64(d_c), d=f64(d_d), e=f64(d_e), f=f64(d_f)),
-        A=f64(A), B=f64(B), C=f64(C), D=f64(D), q=f64(q), closing_velocity=arr([v_rn, v_rt]),
+        A=f64(A), B=f64(B), C=f64(C), D=f64(D), q=f64(q), closing_velocity=a[16:18],
         velocity_ratio=f64(r), restitution=f64(e), critical_impulse_ratio=f64(mu0), impulse_ratio=f64(mu),
-        impulse_ratio_pct=f64(pct), initial_velocity=arr([[v1x, v1y], [v2x, v2y]]),
-        initial_velocity_nt=arr([[v1n, v1t], [v2n, v2t]]),
-        initial_velocity_c_nt=arr([c_init[:2], c_init[2:]]),
-        initial_speed=arr([sp1, sp2]), initial_yaw_rate=arr([w1d, w2d]),
-        velocity=arr([[V1x, V1y], [V2x, V2y]]), velocity_nt=arr([[V1n, V1t], [V2n, V2t]]),
-        velocity_c_nt=arr([c_final[:2], c_final[2:]]),
-        speed=arr([Sp1, Sp2]),
-        direction=arr([dir1, dir2]), yaw_rate=arr([W1d, W2d]), delta_yaw_rate=arr([W1d - w1d, W2d - w2d]),
+        impulse_ratio_pct=f64(pct), initial_velocity=a[18:22].reshape(two), initial_velocity_nt=a[22:26].reshape(two),
+        initial_velocity_c_nt=a[26:30].reshape(two), initial_speed=a[30:32], initial_yaw_rate=a[32:34],
+        velocity=a[34:38].reshape(two), velocity_nt=a[38:42].reshape(two), velocity_c_nt=a[42:46].reshape(two),
+        speed=a[46:48], direction=a[48:50], yaw_rate=a[50:52], delta_yaw_rate=a[52:54],
         impulse=_record(Impulse, x=f64(px), y=f64(py), n=f64(Pn), t=f64(Pt), magnitude=f64(pmag),
                         direction=f64(alpha)),
         energy=_record(Energy, initial=f64(t0), final=f64(t1), loss=f64(loss), loss_pct=f64(loss_pct),
                        loss_eq12=None, normal=f64(normal), tangential=f64(tangential), normal_pct=f64(normal_pct),
-                       tangential_pct=f64(tangential_pct), normal_range=arr([lo, hi]),
-                       tangential_range=arr([total - hi, total - lo]), rotational_final=f64(rot_f)),
-        delta_v=arr([dv1, dv2]), pdof=arr([pd1, pd2]),
-        edr_delta_v=arr([edr1, edr2]),
-        crush_energy=None, energy_equivalent_speed=None, fixed=arr([False, fixed2]),
+                       tangential_pct=f64(tangential_pct), normal_range=a[54:56], tangential_range=a[56:58],
+                       rotational_final=f64(rot_f)),
+        delta_v=a[58:60], pdof=a[60:62], edr_delta_v=a[62:64],
+        crush_energy=None, energy_equivalent_speed=None, fixed=np.array((False, fixed2)),
         available_friction=None if sliding is None else f64(value),
         sliding=None if sliding is None else np.bool_(sliding),
         valid=np.True_, warnings=warnings, flags=flags,
@@ -384,16 +410,16 @@ def _builders():
         from .planar import outline_check, rotation_check, tangential_check
         from .pointmass import energy_gain_check, low_speed_check, plausibility_check, ratio_checks
         _BUILDERS.update({
-            "impulse_ratio_beyond_critical": lambda v: ratio_checks(v["mu"], v["mu0"], "μ0")[0],
-            "impulse_ratio_opposite": lambda v: ratio_checks(v["mu"], v["mu0"], "μ0")[1],
-            "energy_gained": lambda v: energy_gain_check(v["loss"], v["t0"]),
-            "tangential_energy_gain": lambda v: tangential_check(v["tangential"], v["t0"], v["r"], v["mu"]),
-            "low_closing_speed": lambda v: low_speed_check(v["v_rn"], v["system"], " at C", v["v_rt"]),
-            "significant_rotation": lambda v: rotation_check(v["rot_share"], v["W1"], v["W2"]),
+            "impulse_ratio_beyond_critical": lambda v: ratio_checks(v.mu, v.mu0, "μ0")[0],
+            "impulse_ratio_opposite": lambda v: ratio_checks(v.mu, v.mu0, "μ0")[1],
+            "energy_gained": lambda v: energy_gain_check(v.loss, v.t0),
+            "tangential_energy_gain": lambda v: tangential_check(v.tangential, v.t0, v.r, v.mu),
+            "low_closing_speed": lambda v: low_speed_check(v.v_rn, v.system, " at C", v.v_rt),
+            "significant_rotation": lambda v: rotation_check(v.rot_share, v.W1, v.W2),
             "implausible_input": lambda v: plausibility_check(
-                v["system"], (v["m1"], None if v["fixed2"] else v["m2"]), (v["sp1"], v["sp2"]), "initial speed"),
+                v.system, (v.m1, None if v.fixed2 else v.m2), (v.sp1, v.sp2), "initial speed"),
             "impact_point_off_outline": lambda v: outline_check(
-                ((v["fwd1"], v["lat1"]), (v["fwd2"], v["lat2"])), v["length"], v["width"], v["fixed2"], v["system"]),
+                ((v.fwd1, v.lat1), (v.fwd2, v.lat2)), v.length, v.width, v.fixed2, v.system),
         })
     return _BUILDERS
 
@@ -401,12 +427,18 @@ def _builders():
 _BUILDERS: dict = {}
 
 
-def _general_warnings(v: dict, fired: tuple):
+#: The values a PIM check builder reads (a named tuple costs a third of a dict of them).
+_PimValues = collections.namedtuple("_PimValues", "mu mu0 r loss tangential t0 v_rn v_rt system rot_share W1 W2 m1 m2 "
+                                    "fixed2 sp1 sp2 fwd1 lat1 fwd2 lat2 length width")
+_NO_PIM_FLAGS = dict.fromkeys(_PIM_CODES, np.False_)
+
+
+def _general_warnings(v: _PimValues, fired: tuple):
     """The warnings and flags of a case where a check fires (``fired``: per code of ``_PIM_CODES``), each
     message written by the general check builder given the fast path's values ``v`` (as
     :func:`crashcalc.checks.collect` writes them for one case)."""
     builders = _builders()
-    warnings, flags = [], dict.fromkeys(_PIM_CODES, np.False_)
+    warnings, flags = [], _NO_PIM_FLAGS.copy()
     with np.errstate(all="ignore"):
         for code, hit in zip(_PIM_CODES, fired):
             if hit:
