@@ -218,6 +218,15 @@ def frame(ax, system, kind, prefix=""):
     locate_ticks(ax, TICKS)
 
 
+def set_title(ax, text, **kwargs):
+    """``ax.set_title`` at a fixed height (``y=1``, the default place): matplotlib then skips placing it
+    at each draw, which lays out the y axis' ticks once more (some 1-2 ms a figure) to learn whether tick
+    labels or an offset text sit above the axes. The diagrams put nothing there (their coordinates are
+    lengths or momenta about C, under a million); the histograms, whose values can need an offset text
+    ("1e6" above the axis), keep matplotlib's placement."""
+    return ax.set_title(text, y=1.0, **kwargs)
+
+
 def locate_ticks(ax, nbins):
     """At most ``nbins`` intervals between the ticks of each axis, in :data:`TICK_STEPS` (every tick costs
     about 1 ms to draw)."""

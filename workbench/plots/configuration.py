@@ -12,7 +12,7 @@ from crashcalc.units import label
 from ._checks import check_dims, check_names, check_system, require_one
 from ._draw import (GUIDE, INK, angle_arc, angle_of, arrow, c_handle, cg_handle, draw_center, draw_pair, is_fixed,
                     obstacle_shape, obstacle_text, text_beyond, u, vehicle_handle)
-from ._figure import FONT, axes_for, fit, frame, legend_below
+from ._figure import FONT, axes_for, fit, frame, legend_below, set_title
 
 
 def _draw_nt(ax, gamma, size):
@@ -60,7 +60,7 @@ def plot_configuration(pim_result, dims, names, system, ax=None, legend=True, ob
         legend_below(ax, handles + [cg_handle(), c_handle()], ncol=1, visible=legend)
         fit(ax, pts, 0.12 * size)
         frame(ax, system, "length")
-        ax.set_title("Collision configuration to scale (C at the origin)", fontsize=FONT + 2)
+        set_title(ax, "Collision configuration to scale (C at the origin)", fontsize=FONT + 2)
     return ax
 
 

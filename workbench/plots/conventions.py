@@ -9,7 +9,7 @@ from matplotlib.patches import Polygon
 from crashcalc.units import check_system, label
 
 from ._draw import COLORS, GUIDE, INK, angle_arc, angle_of, arrow, draw_vehicle, text_beyond, u
-from ._figure import FONT, fill_box, fit, new_figure
+from ._figure import FONT, fill_box, fit, new_figure, set_title
 
 #: Length and width of the sketched vehicle [sketch units].
 _VEHICLE = (4.0, 1.7)
@@ -31,7 +31,7 @@ def _panel(ax, title, lo=(-3.0, -2.6), hi=(3.0, 2.6)):
     fit(ax, [lo, hi], 0.0)
     ax.set_xticks([])
     ax.set_yticks([])
-    ax.set_title(title, fontsize=FONT, loc="left")
+    set_title(ax, title, fontsize=FONT, loc="left")
 
 
 def _sketch_heading(ax):

@@ -94,5 +94,9 @@ def png_bytes(fig, dpi=SCREEN_DPI, compress_level=None) -> bytes:
 
 
 def close(fig) -> None:
-    """Release a figure made here (it is not registered with pyplot, so this clears it)."""
-    fig.clear()
+    """Release a figure made here (it is not registered with pyplot): its axes are taken off it. Not
+    ``fig.clear()``, which clears every axes first, re-creating its axis and ticks (some 4 ms a figure)
+    only for the garbage collector to free them: Streamlit's collection after each script run frees
+    the figure and its artists either way."""
+    for ax in list(fig.axes):
+        fig.delaxes(ax)

@@ -16,7 +16,7 @@ from ._draw import (COLORS, angle_of, arrow, c_handle, cg_handle, cg_positions, 
                     draw_vehicle, fmt, is_fixed, longest, obstacle_points, obstacle_shape, obstacle_text, plane_ends,
                     speed_text, text_beyond, u, vehicle_corners, vehicle_handle)
 from ._figure import (ASPECT_RANGE, FONT, LABEL_FONT, TICK_STEPS, TITLE_SPACE, axes_for, bounds, fit, frame,
-                      legend_below, locate_ticks, y_label_width)
+                      legend_below, locate_ticks, set_title, y_label_width)
 
 #: The same as :data:`workbench.plots._figure.TICKS` for the two panels of :func:`compare_impulse_figure`.
 COMPARE_TICKS = 5
@@ -183,7 +183,7 @@ def plot_impulse(result, dims, names, system, ax=None, title=None, scale=None, l
         legend_below(ax, handles + [cg_handle()] + ([c_handle()] if is_pim else []),
                      title=f"Arrows: impulse on each vehicle, acting {where}; equal and opposite.\n{PDOF_NOTE}",
                      visible=legend)
-        ax.set_title(title or f"Impulse and PDOF ({'PIM' if is_pim else 'COLM'})", fontsize=FONT + 2)
+        set_title(ax, title or f"Impulse and PDOF ({'PIM' if is_pim else 'COLM'})", fontsize=FONT + 2)
     return ax
 
 

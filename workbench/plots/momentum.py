@@ -12,7 +12,7 @@ from crashcalc.units import label
 
 from ._checks import check_names, check_system, of_type, one_case
 from ._draw import COLORS, SUB, TOTAL, angle_of, arrow, fmt, is_fixed, span, u, vector
-from ._figure import FONT, axes_for, fit, frame, legend_below
+from ._figure import FONT, axes_for, fit, frame, legend_below, set_title
 
 
 def _momentum_chain(ax, chain, ls, sym, when, names, unit):
@@ -65,7 +65,7 @@ def plot_momentum(colm_result, names, system, ax=None, legend=True):
             frame(ax, system, "impulse", prefix="momentum ")
             for axis in (ax.xaxis, ax.yaxis):
                 axis.set_major_formatter(StrMethodFormatter("{x:,.0f}"))
-            ax.set_title("Momentum of vehicle 1 and the impulse (fixed object)", fontsize=FONT + 2)
+            set_title(ax, "Momentum of vehicle 1 and the impulse (fixed object)", fontsize=FONT + 2)
         return ax
     with axes_for(ax) as ax:
         m = np.asarray(colm_result.mass, float)[:, None]
@@ -86,7 +86,7 @@ def plot_momentum(colm_result, names, system, ax=None, legend=True):
         frame(ax, system, "impulse", prefix="momentum ")
         for axis in (ax.xaxis, ax.yaxis):
             axis.set_major_formatter(StrMethodFormatter("{x:,.0f}"))
-        ax.set_title("Conservation of linear momentum (COLM)", fontsize=FONT + 2)
+        set_title(ax, "Conservation of linear momentum (COLM)", fontsize=FONT + 2)
     return ax
 
 

@@ -10,7 +10,7 @@ from crashcalc.results import COLMResult, PIMResult
 
 from ._checks import check_system, of_type, one_case
 from ._draw import INK, span
-from ._figure import FONT, axes_for, fit, frame, legend_below
+from ._figure import FONT, axes_for, fit, frame, legend_below, set_title
 
 #: One colour per scenario (colour-blind safe, Okabe-Ito), then repeated.
 SCENARIO_COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
@@ -55,7 +55,7 @@ def plot_scenario_velocities(results, scenarios, system, ax=None, legend=True):
                      visible=legend)
         fit(ax, pts, 0.12 * reach)
         frame(ax, system, "speed", prefix="velocity ")
-        ax.set_title("Velocities of every scenario", fontsize=FONT + 2)
+        set_title(ax, "Velocities of every scenario", fontsize=FONT + 2)
     return ax
 
 

@@ -9,7 +9,7 @@ from crashcalc.results import COLMResult, PIMResult
 
 from ._checks import check_names, check_system, of_type, one_case
 from ._draw import INK, SUB, angle_of, span, speed_text, u, vector
-from ._figure import FONT, axes_for, fit, frame, legend_below
+from ._figure import FONT, axes_for, fit, frame, legend_below, set_title
 
 
 def _velocities(result):
@@ -44,7 +44,7 @@ def plot_velocities(result, names, system, ax=None, legend=True):
         legend_below(ax, handles, title=title, visible=legend)
         fit(ax, pts, 0.12 * reach)
         frame(ax, system, "speed", prefix="velocity ")
-        ax.set_title("CG velocities (from the origin)", fontsize=FONT + 2)
+        set_title(ax, "CG velocities (from the origin)", fontsize=FONT + 2)
     return ax
 
 
