@@ -6,6 +6,10 @@
   collector's reach, so the full collection Streamlit makes after every script run scans only what the
   runs made: about 15 ms instead of 75 ms of CPU per rerun on the 2-core test machine
   (benchmarks/README.md, "App responsiveness").
+
+:func:`warm_up` is for the launcher (scripts/serve.py), before the server listens: it does once, with the
+default examples, what the first visitor's script run would otherwise do for the first time in the
+process (no Streamlit involved).
 """
 
 from __future__ import annotations
@@ -28,3 +32,35 @@ def setup() -> None:
     from workbench import diagrams, export, plots, sheets  # noqa: F401
     gc.freeze()
     _DONE = True
+
+
+def warm_up() -> None:
+    """Solve the sidebar's default example on both sheets and compare them, build their tables and the
+    Arrow form st.table sends, and draw each page's first diagram to PNG: the first use of matplotlib's
+    fonts and text layout, of pyarrow's pandas conversion and of the case layer's validators costs a
+    few hundred ms that the first visitor's page load would otherwise wait for (benchmarks/README.md,
+    "First page load"). Nothing is kept: the page's caches are Streamlit's, filled by its own runs."""
+    import pyarrow as pa
+
+    from crashcalc import case as cs
+    from workbench import examples, plots, sheets
+
+    cases = examples.load_example(examples.DEFAULT_EXAMPLE)
+    results = {sheet: cs.run(cs.prepare(case)) for sheet, case in cases.items()}
+    both = cs.run(cs.prepare(cs.compare_case(cases["colm"], cases["pim"])))
+    tables = [*sheets.colm_tables(results["colm"], cases["colm"]), *sheets.pim_tables(results["pim"], cases["pim"]),
+              sheets.compare_table(both["colm"], both["pim"])]
+    for table in tables:
+        pa.Table.from_pandas(table.display())
+    dims = tuple((float(v.get("length") or cs.DEFAULT_DIMENSIONS[cases["pim"]["units"]][0]),
+                  float(v.get("width") or cs.DEFAULT_DIMENSIONS[cases["pim"]["units"]][1]))
+                 for v in cases["pim"]["vehicles"][:2])
+    names, system = sheets.vehicle_names(cases["pim"]), cases["pim"].get("units", "US")
+    view = plots.compare_impulse_view(both["colm"], both["pim"], dims)
+    figures = [plots.figure("impulse", [results["colm"]], dims, names, system, legend=False),
+               plots.figure("configuration", [results["pim"]], dims, names, system, legend=False),
+               *(plots.figure("compare_panel", [r], dims, names, system, legend=False, view=view)
+                 for r in (both["colm"], both["pim"]))]
+    for fig in figures:
+        plots.png_bytes(fig)
+        plots.close(fig)

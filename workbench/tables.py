@@ -67,7 +67,7 @@ def show_warnings(warnings, prefix: str = "") -> None:
     for w in warnings:
         info = checks.CHECKS.get(w.code)
         title = info.title if info else w.code.replace("_", " ").capitalize()
-        st.warning(f"**{plain(prefix)}{plain(title)}.** {plain(w.message)}", icon="\u26a0\ufe0f")
+        st.warning(f"**{plain(prefix)}{plain(title)}.** {plain(w.message)}", icon=":material/warning:")
 
 
 def show_problems(problems, what: str = "This case") -> None:
