@@ -3,9 +3,9 @@
 About 1 s of the first visitor's page load is importing pandas, pyarrow,
 matplotlib, pint's unit registry and crashcalc (benchmarks/README.md, "App
 responsiveness"). Importing them here, before the server starts listening,
-moves that second out of the first page load; so does a warm-up
-(:func:`workbench.runtime.warm_up`: the default example solved, tabled and
-drawn once, some 0.1-0.3 s of first uses). Nothing else differs from
+moves that second out of the first page load; so does :func:`warm` (the
+default example solved, tabled and drawn once, the heap frozen, inspect's
+module cache filled). Nothing else differs from
 ``streamlit run``: the modules imported here are the ones app.py imports.
 
     .venv/bin/python scripts/serve.py --server.port 8600
@@ -13,13 +13,15 @@ drawn once, some 0.1-0.3 s of first uses). Nothing else differs from
 
 from __future__ import annotations
 
+import gc
 import importlib
+import inspect
 import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 
-#: Imported before the server starts (the workbench's Streamlit modules are left to app.py).
+#: Imported before the server starts (then :func:`warm`).
 PRELOAD = (
     "pyarrow",            # st.table's serializer, imported lazily by Streamlit
     "crashcalc.case",     # numpy, scipy, pint and its unit registry
@@ -30,14 +32,30 @@ PRELOAD = (
 )
 
 
+def warm() -> None:
+    """Before the server listens: the first uses that the first visitor's page load would otherwise
+    wait for (about 0.1-0.4 s of the cold load, benchmarks/README.md "First page load")."""
+    from workbench import runtime
+
+    runtime.warm_up()                  # the default example solved, tabled (Arrow) and drawn once
+    import streamlit.web.bootstrap  # noqa: F401 -- the server's own modules, before the freeze
+
+    # What lives as long as the server, out of the collector's reach (as workbench.runtime.setup does in the
+    # first run, which then has less to freeze); the warm-up's garbage collected first. The workbench's
+    # Streamlit modules are left to app.py: their st.cache_data decorators log a warning outside a runtime.
+    gc.collect()
+    gc.freeze()
+    # Streamlit's first element of a process asks inspect.stack() whether it runs in a REPL; inspect's first
+    # look-up reads the file of every loaded module (some 0.1 s). One stack taken here fills inspect's cache.
+    inspect.stack()
+
+
 def main(argv: list[str]) -> int:
     sys.path.insert(0, str(ROOT))
     for name in PRELOAD:
         importlib.import_module(name)
     try:
-        from workbench import runtime
-
-        runtime.warm_up()
+        warm()
     except Exception as exc:     # a warm-up is an optimisation: never a reason not to serve  # noqa: BLE001
         print(f"serve.py: warm-up skipped ({type(exc).__name__}: {exc})", file=sys.stderr)
     from streamlit.web import cli
