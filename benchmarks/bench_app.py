@@ -440,11 +440,13 @@ def _timed(self, rerun_data):
             f.write(json.dumps({"session": self._session_id, "start": wall, "seconds": finish - t0,
                                 "cleanup": getattr(self, "_bench_cleanup", 0.0), "total": t1 - t0}) + "\\n")
 ScriptRunner._run_script, ScriptRunner._on_script_finished = _timed, _timed_finish
-if os.environ.get("BENCH_APP_PRELOAD"):      # what-if: a launcher that imports the app's modules first
-    import importlib
+if os.environ.get("BENCH_APP_LAUNCHER"):     # the run command's launcher: its imports, then its warm-up
+    import importlib, runpy
     sys.path.insert(0, os.getcwd())
-    for _name in os.environ["BENCH_APP_PRELOAD"].split(","):
+    _launcher = runpy.run_path(os.environ["BENCH_APP_LAUNCHER"])
+    for _name in _launcher["PRELOAD"]:
         importlib.import_module(_name)
+    _launcher.get("warm", lambda: None)()     # (an older serve.py has no warm-up)
 from streamlit.web.cli import main
 sys.argv = ["streamlit", *sys.argv[1:]]
 main()
@@ -471,14 +473,16 @@ class RunLog:
         return out
 
 
-#: What the run command's launcher (scripts/serve.py) imports before starting the server.
-PRELOAD = ",".join(runpy.run_path(str(Path(__file__).resolve().parent.parent / "scripts" / "serve.py"))["PRELOAD"])
+#: The run command's launcher: what it imports, then warms up (``warm``), before starting the server.
+LAUNCHER = Path(__file__).resolve().parent.parent / "scripts" / "serve.py"
+PRELOAD = ",".join(runpy.run_path(str(LAUNCHER))["PRELOAD"])
 
 
 @contextlib.contextmanager
-def server(root: Path, log: Path, extra_args=(), preload: str = ""):
-    """``streamlit run app.py`` on a free port, its script runs timed (:data:`SERVER_WRAPPER`); yields
-    (base URL, seconds until /_stcore/health answered, :class:`RunLog`)."""
+def server(root: Path, log: Path, extra_args=(), launcher: bool = False):
+    """``streamlit run app.py`` on a free port, its script runs timed (:data:`SERVER_WRAPPER`), with
+    ``launcher`` as scripts/serve.py starts it (its imports and warm-up first); yields (base URL, seconds
+    until /_stcore/health answered, :class:`RunLog`)."""
     port = free_port()
     cmd = [sys.executable, "-c", SERVER_WRAPPER, "run", "app.py", "--server.headless", "true",
            "--server.address", "127.0.0.1", "--server.port", str(port), "--browser.gatherUsageStats", "false",
@@ -487,7 +491,8 @@ def server(root: Path, log: Path, extra_args=(), preload: str = ""):
     with open(log, "ab") as out:
         t0 = time.perf_counter()
         proc = subprocess.Popen(cmd, cwd=root, stdout=out, stderr=subprocess.STDOUT,
-                                env={**os.environ, "BENCH_APP_RUNLOG": str(runs.path), "BENCH_APP_PRELOAD": preload})
+                                env={**os.environ, "BENCH_APP_RUNLOG": str(runs.path),
+                                     "BENCH_APP_LAUNCHER": str(root / "scripts" / "serve.py") if launcher else ""})
     base = f"http://127.0.0.1:{port}"
     try:
         deadline = time.perf_counter() + 90
@@ -617,13 +622,13 @@ def in_browser(args, root: Path) -> dict:
             for name in PAGES:
                 colds = []
                 for _ in range(args.colds):
-                    with server(root, log, preload=PRELOAD) as (base, started, runs):
+                    with server(root, log, launcher=True) as (base, started, runs):
                         out["server_start"].append(started)
                         colds.append(load_once(browser, f"{base}/{PAGES[name][0]}", name, runs))
                 out["cold"][name] = {k: summary([c[k] for c in colds]) for k in KEYS}
                 print(f"  cold  {name:8s} ready {out['cold'][name]['ready']['median']:.2f} s median "
                       f"(server script {out['cold'][name]['server_script']['median']:.2f} s)", flush=True)
-            with server(root, log, preload=PRELOAD) as (base, started, runs):
+            with server(root, log, launcher=True) as (base, started, runs):
                 out["server_start"].append(started)
                 for name in PAGES:                               # the server's first sessions: not timed
                     load_once(browser, f"{base}/{PAGES[name][0]}", name, runs)
@@ -667,7 +672,7 @@ def what_if(args, root: Path, browser, log: Path) -> dict:
         out["cold_plain"][name] = {k: summary([c[k] for c in colds]) for k in KEYS}
         print(f"  what-if cold {name:8s} plain streamlit run: ready "
               f"{out['cold_plain'][name]['ready']['median']:.2f} s median", flush=True)
-    with server(root, log, extra_args=("--runner.postScriptGC", "false"), preload=PRELOAD) as (base, started, runs):
+    with server(root, log, extra_args=("--runner.postScriptGC", "false"), launcher=True) as (base, started, runs):
         load_once(browser, base + "/", "colm", runs)
         for name in BROWSER_INPUT:
             out["rerun_no_post_gc"][name] = browser_reruns(browser, f"{base}/{PAGES[name][0]}", name,
