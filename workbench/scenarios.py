@@ -83,7 +83,9 @@ class ScenarioTable:
         return pd.DataFrame(data, columns=["Quantity", "Unit", *self.columns])
 
     def to_csv(self) -> str:
-        return self.frame().to_csv(index=False, float_format=lambda x: repr(float(x)))
+        """The table as CSV: the scenario names are the cases' names, text from a user, so every header
+        and text cell goes through :func:`workbench.sheets.csv_cell` (never a formula, never a broken row)."""
+        return sheets.csv_text(self.frame())
 
     @property
     def differing(self) -> int:

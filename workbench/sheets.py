@@ -132,6 +132,30 @@ def neutralise(text: str) -> str:
     return "'" + text if text.startswith(FORMULA_STARTS) else text
 
 
+def csv_cell(text) -> str:
+    """Text for a CSV cell: :func:`neutralise`, then a carriage return written as a line break. Python's
+    csv writer quotes a field that holds a line feed but not one that holds a lone carriage return,
+    which a reader takes for the end of the row (a vehicle named ``"0\\r0"`` split its row in two).
+
+    >>> csv_cell("0\\r0"), csv_cell("\\r=1"), csv_cell("a\\r\\nb")
+    ('0\\n0', "'\\n=1", 'a\\nb')
+    """
+    return neutralise(text).replace("\r\n", "\n").replace("\r", "\n")
+
+
+def csv_text(frame: pd.DataFrame) -> str:
+    """``frame`` as CSV: its headers and text cells through :func:`csv_cell` (text from a case is data,
+    never a formula, and stays in its cell), numbers at full precision (the shortest round-trip repr).
+    Columns are taken by position, so two vehicles of the same name are two columns."""
+    out = frame.copy()
+    out.columns = [csv_cell(c) for c in frame.columns]
+    for j in range(out.shape[1]):
+        col = out.iloc[:, j]
+        if col.dtype == object or str(col.dtype) == "string":
+            out.isetitem(j, col.map(lambda v: csv_cell(v) if isinstance(v, str) else v))
+    return out.to_csv(index=False, float_format=lambda x: repr(float(x)))
+
+
 # -------------------------------------------------------------------- tables --
 
 @dataclass(frozen=True)
@@ -172,16 +196,13 @@ class Table:
 
     def to_csv(self, values: list | None = None) -> str:
         """CSV with full-precision numbers (Python's shortest round-trip repr); every text cell and
-        header passed through :func:`neutralise` (vehicle names come from the case). ``values``: the
+        header passed through :func:`csv_cell` (vehicle names come from the case). ``values``: the
         numbers to write instead of the rows' own, row by row (:func:`workbench.export.denoised`)."""
         frame = self.frame()
         if values is not None:
             for k, row in enumerate(values):
                 frame.iloc[k, 2:] = [np.nan if v is None else float(v) for v in row]
-        frame.columns = [neutralise(c) for c in frame.columns]
-        for col in frame.columns[frame.dtypes.eq(object) | frame.dtypes.eq("string")]:
-            frame[col] = frame[col].map(lambda v: neutralise(v) if isinstance(v, str) else v)
-        return frame.to_csv(index=False, float_format=lambda x: repr(float(x)))
+        return csv_text(frame)
 
     def locate(self, path: str, column: str | None = None) -> tuple[int, str] | None:
         """(row index, column header) of the cell showing result ``path`` (in ``column`` if given)."""

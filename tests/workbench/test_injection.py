@@ -180,3 +180,28 @@ def test_any_text_from_a_case_is_data_in_the_workbook_and_in_csv(case_name, note
         downloaded = read_csv(export.csv_text(case, table))
         assert len(downloaded) == export.CSV_COMMENT_LINES + len(rows)     # no comment runs onto two lines
         assert all(safe_text(cell) for row in downloaded for cell in row if not number(cell))
+
+
+def test_a_carriage_return_in_a_name_stays_in_its_cell():
+    """Python's csv writer leaves a field with a lone \\r unquoted, and a reader ends the row there (a
+    vehicle named "0\\r0" split the header in two); it is written as a line break, inside quotes."""
+    case = hostile("colm_example1", ["", "", "0\r0", ""])
+    res, tables = tables_of(case)
+    rows = read_csv(tables[0].to_csv())
+    assert len({len(r) for r in rows}) == 1
+    assert rows[0][-1] == "0\n0"
+    assert '"0\n0"' in tables[0].to_csv()
+
+
+def test_scenario_csv_names_are_data():
+    """The Scenarios tables' columns are the cases' names: a formula there is text in the CSV too."""
+    from workbench import scenarios
+
+    drafts = [hostile("colm_example1", [PAYLOADS[0], "a", "b", ""]), hostile("colm_example1", ["x\ry", "a", "b", ""])]
+    drafts[1]["vehicles"][0]["drag_factor"] = 0.65
+    results = [cs.run(cs.prepare(d)) for d in drafts]
+    for table in (scenarios.input_table(drafts, "US"), scenarios.result_table("colm", results, drafts)):
+        rows = read_csv(table.to_csv())
+        assert len({len(r) for r in rows}) == 1
+        assert rows[0][2:] == ["'" + PAYLOADS[0], "x\ny"]
+        assert all(safe_text(cell) for row in rows for cell in row if not number(cell)), rows
