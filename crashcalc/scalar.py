@@ -117,20 +117,9 @@ def _vehicle(x, fixed2, default2, low=None) -> tuple[float, float]:
     return _num(a, low), (default2 if b is None else _num(b, low))
 
 
-def sind(a: float) -> float:
-    """:func:`crashcalc.geometry.sind` on one float."""
-    a = math.fmod(a, 360.0)
-    return 0.0 if a == 0.0 or abs(a) == 180.0 else math.sin(a * _DEG)
-
-
-def cosd(a: float) -> float:
-    """:func:`crashcalc.geometry.cosd` on one float."""
-    a = abs(math.fmod(a, 360.0))
-    return 0.0 if a == 90.0 or a == 270.0 else math.cos(a * _DEG)
-
-
 def sincosd(a: float) -> tuple[float, float]:
-    """(:func:`sind`, :func:`cosd`) of one angle, reduced once: fmod(a, 360) is a itself when |a| < 360."""
+    """(:func:`crashcalc.geometry.sind`, :func:`crashcalc.geometry.cosd`) of one float, reduced once:
+    fmod(a, 360) is a itself when |a| < 360."""
     if not -360.0 < a < 360.0:
         a = math.fmod(a, 360.0)
     b = abs(a)
@@ -486,7 +475,7 @@ def _impact(velocity, restitution, mass, weight, impulse_ratio, impulse_ratio_pc
     h1, h2 = (_atan2_deg(v1y, v1x), _atan2_deg(v2y, v2x)) if heading is None else _nums(heading)
     ratio = _num(impulse_ratio) if impulse_ratio is not None else \
         (100.0 if impulse_ratio_pct is None else _num(impulse_ratio_pct))
-    c, s = cosd(gam), sind(gam)
+    s, c = sincosd(gam)
     sp1, sp2 = math.sqrt(v1x * v1x + v1y * v1y), math.sqrt(v2x * v2x + v2y * v2y)
     v1n, v1t = v1x * c + v1y * s, -v1x * s + v1y * c
     v2n, v2t = v2x * c + v2y * s, -v2x * s + v2y * c
@@ -678,22 +667,22 @@ def _colm(approach_angle, mass, weight, drag_factor, rest, rest_distance, depart
     h1, h2 = (th1, th2) if heading is None else _two(heading)
     h1, h2 = th1 if h1 is None else _num(h1), th2 if h2 is None else _num(h2)
 
-    cp1, sp1, cp2, sp2 = cosd(phi1), sind(phi1), cosd(phi2), sind(phi2)
+    (sp1, cp1), (sp2, cp2) = sincosd(phi1), sincosd(phi2)
     V1x, V1y = V1 * cp1, V1 * sp1
     V2x, V2y = V2 * cp2, V2 * sp2
-    sin_rel = sind(th2 - th1)
+    sin_rel = sincosd(th2 - th1)[0]
     if abs(abs(sin_rel) - _PARALLEL) <= 1e-9 * _PARALLEL:        # on the 1 deg limit: judged by numpy's own sine
         sin_rel = float(geometry.sind(th2 - th1))
     if abs(sin_rel) < _PARALLEL:
         raise _Fallback                                                       # parallel: collinear or refused
-    c1, s1, c2, s2 = cosd(th1), sind(th1), cosd(th2), sind(th2)
+    (s1, c1), (s2, c2) = sincosd(th1), sincosd(th2)
     r1 = m1 * V1 * cp1 + m2 * V2 * cp2                                        # x momentum, "R1" on Fig. 3
     r2 = m1 * V1 * sp1 + m2 * V2 * sp2                                        # y momentum, "R2" on Fig. 3
     v1 = (r1 * s2 - r2 * c2) / (m1 * (c1 * s2 - s1 * c2))                    # Eq. (A1)
     v2 = (r1 * s1 - r2 * c1) / (m2 * (c2 * s1 - s2 * c1))                    # Eq. (A2)
     v1x, v1y = v1 * c1, v1 * s1
     v2x, v2y = v2 * c2, v2 * s2
-    c, s = cosd(gam), sind(gam)
+    s, c = sincosd(gam)
     v1n, v1t = v1x * c + v1y * s, -v1x * s + v1y * c                          # Eq. (A8)-(A9)
     v2n, v2t = v2x * c + v2y * s, -v2x * s + v2y * c                          # Eq. (A10)-(A11)
     V1n, V1t = V1x * c + V1y * s, -V1x * s + V1y * c                          # Eq. (A12)-(A13)
