@@ -247,9 +247,11 @@ def test_a_vehicle_at_rest_after_impact_keeps_its_undefined_value_warning(kw):
     assert_same(res, general(**kw))
 
 
-def test_fast_path_takes_the_worksheets_keywords_and_defaults():
-    want = {k: p.default for k, p in inspect.signature(planar.pim).parameters.items()}
-    got = {k: p.default for k, p in inspect.signature(scalar.pim).parameters.items()}
+@pytest.mark.parametrize("fast, worksheet", [(scalar.pim, planar.pim), (scalar.impact, pointmass.impact),
+                                             (scalar.colm, pointmass.colm)], ids=["pim", "point_mass", "colm"])
+def test_fast_path_takes_the_worksheets_keywords_and_defaults(fast, worksheet):
+    want = {k: p.default for k, p in inspect.signature(worksheet).parameters.items()}
+    got = {k: p.default for k, p in inspect.signature(fast).parameters.items()}
     assert list(got) == list(want)
     assert {k: v for k, v in got.items() if v is not inspect.Parameter.empty and want[k] is not
             inspect.Parameter.empty} == {k: v for k, v in want.items() if v is not inspect.Parameter.empty}
@@ -345,14 +347,6 @@ def test_point_mass_outside_the_fast_path_falls_back(change):
     kw = {**dict(mass=(1000.0, 1500.0), velocity=((20.0, 0.0), (0.0, 15.0)), restitution=0.1), **change}
     assert scalar.impact(**kw) is None
     assert_same(attempt(crashcalc.point_mass_impact, kw), attempt(impact_general, kw))
-
-
-def test_point_mass_fast_path_takes_the_worksheets_keywords_and_defaults():
-    want = {k: p.default for k, p in inspect.signature(pointmass.impact).parameters.items()}
-    got = {k: p.default for k, p in inspect.signature(scalar.impact).parameters.items()}
-    assert list(got) == list(want)
-    assert {k: v for k, v in got.items() if want[k] is not inspect.Parameter.empty} == \
-        {k: v for k, v in want.items() if v is not inspect.Parameter.empty}
 
 
 # ------------------------------------------------------------------- COLM --
@@ -564,14 +558,6 @@ def test_colm_outside_the_fast_path_falls_back_to_the_general_path(change):
     kw = {**COLM_EXAMPLE1, **change}
     assert scalar.colm(**kw) is None
     assert_same(attempt(crashcalc.colm, kw), attempt(colm_general, kw))
-
-
-def test_colm_fast_path_takes_the_worksheets_keywords_and_defaults():
-    want = {k: p.default for k, p in inspect.signature(pointmass.colm).parameters.items()}
-    got = {k: p.default for k, p in inspect.signature(scalar.colm).parameters.items()}
-    assert list(got) == list(want)
-    assert {k: v for k, v in got.items() if want[k] is not inspect.Parameter.empty} == \
-        {k: v for k, v in want.items() if v is not inspect.Parameter.empty}
 
 
 @pytest.mark.parametrize("call", [dict(), dict(unknown=1.0)])
