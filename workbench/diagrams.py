@@ -20,7 +20,7 @@ import streamlit as st
 from crashcalc import case as cs
 
 from . import export, navigation, plots, session
-from .sheets import vehicle_names
+from .sheets import dims_of, vehicle_names
 from .text import plain
 
 
@@ -46,12 +46,6 @@ DIAGRAMS = {
                 "velocity_colm": ("Velocities, COLM", "velocity", "velocities_colm"),
                 "velocity_pim": ("Velocities, PIM", "velocity", "velocities_pim")},
 }
-
-
-def dims_of(case: dict) -> tuple:
-    default = cs.DEFAULT_DIMENSIONS[case.get("units", "US")]
-    return tuple((float(v.get("length") or default[0]), float(v.get("width") or default[1]))
-                 for v in case["vehicles"][:2])
 
 
 def draw_figure(kind: str, results: list, dims: tuple, names: tuple, system: str, legend: bool = True,

@@ -40,7 +40,7 @@ from openpyxl.utils import get_column_letter
 from crashcalc import case as cs
 from crashcalc.checks import CHECKS
 
-from .sheets import HIGHLIGHT_CSS, CompareTable, Fmt, Table, neutralise
+from .sheets import HIGHLIGHT_CSS, CompareTable, Fmt, Table, dims_of, neutralise, vehicle_names
 
 log = logging.getLogger(__name__)
 
@@ -227,7 +227,7 @@ def diagram_images(case: dict, pim_case: dict | None = None, dpi: int = DIAGRAM_
     from . import plots, report
 
     solved = report.solve(case, pim_case)
-    dims, names = report._dims(solved.case), report.vehicle_names(solved.case)
+    dims, names = dims_of(solved.case), vehicle_names(solved.case)
     out = []
     for title, kind, parts in report.FIGURES[solved.page]:
         try:
@@ -348,7 +348,6 @@ def _number(text: str):
 
 def _write_inputs(ws, sections: list[tuple[str, dict]], page: str) -> None:
     from .report import input_rows
-    from .sheets import vehicle_names
 
     append(ws, ["Inputs"])
     ws.cell(1, 1).font = Font(bold=True, size=12)

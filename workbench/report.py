@@ -44,7 +44,7 @@ from crashcalc.checks import CHECKS
 from crashcalc.validation import InputError
 
 from . import methods, plots, sheets
-from .sheets import Table, unit_text, vehicle_names
+from .sheets import Table, dims_of, unit_text, vehicle_names
 
 ROOT = Path(__file__).resolve().parents[1]
 TEMPLATE = Path(__file__).with_name("report.typ")
@@ -325,13 +325,6 @@ def results_table(table: Table) -> dict:
 
 # ------------------------------------------------------------------- diagrams --
 
-def _dims(case: dict) -> tuple:
-    """Vehicle outlines (length, width) for the diagrams: the case's, else the defaults of its units."""
-    default = cs.DEFAULT_DIMENSIONS[case.get("units") or cs.DEFAULT_UNITS]
-    vehicles = [v if isinstance(v, dict) else {} for v in case["vehicles"][:2]]
-    return tuple((float(v.get("length") or default[0]), float(v.get("width") or default[1])) for v in vehicles)
-
-
 def draw(kind: str, results: list, dims: tuple, names: tuple, system: str):
     """A new matplotlib Figure of ``kind`` with its legend (the kinds of :data:`FIGURES`)."""
     return plots.figure(kind, results, dims, names, system)
@@ -362,7 +355,7 @@ def svg_text(fig) -> str:
 
 def figures_of(solved: Solved) -> list[dict]:
     """Every diagram of the page as SVG (or, where one cannot be drawn, why: the rest of the report stays)."""
-    dims, names = _dims(solved.case), vehicle_names(solved.case)
+    dims, names = dims_of(solved.case), vehicle_names(solved.case)
     out = []
     for title, kind, parts in FIGURES[solved.page]:
         entry = {"title": title, "svg": "", "width": 1.0, "error": "", "caption": ""}

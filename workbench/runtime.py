@@ -52,10 +52,8 @@ def warm_up() -> None:
               sheets.compare_table(both["colm"], both["pim"])]
     for table in tables:
         pa.Table.from_pandas(table.display())
-    dims = tuple((float(v.get("length") or cs.DEFAULT_DIMENSIONS[cases["pim"]["units"]][0]),
-                  float(v.get("width") or cs.DEFAULT_DIMENSIONS[cases["pim"]["units"]][1]))
-                 for v in cases["pim"]["vehicles"][:2])
-    names, system = sheets.vehicle_names(cases["pim"]), cases["pim"].get("units", "US")
+    pim = cases["pim"]
+    dims, names, system = sheets.dims_of(pim), sheets.vehicle_names(pim), pim.get("units", "US")
     view = plots.compare_impulse_view(both["colm"], both["pim"], dims)
     figures = [plots.figure("impulse", [results["colm"]], dims, names, system, legend=False),
                plots.figure("configuration", [results["pim"]], dims, names, system, legend=False),

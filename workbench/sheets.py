@@ -24,6 +24,7 @@ import pandas as pd
 
 from crashcalc import frames
 from crashcalc import results as rs
+from crashcalc.case.model import DEFAULT_DIMENSIONS, DEFAULT_UNITS
 from crashcalc.case.paths import result_getter
 from crashcalc.results import method_of
 from crashcalc.geometry import wrap180
@@ -329,6 +330,13 @@ def vehicle_names(case: dict) -> tuple[str, str]:
         if names[0] == names[1]:
             names = ["Veh 1", "Veh 2"]
     return names[0], names[1]
+
+
+def dims_of(case: dict) -> tuple:
+    """Vehicle outlines (length, width) for the diagrams: the case's, else the defaults of its units."""
+    default = DEFAULT_DIMENSIONS[case.get("units") or DEFAULT_UNITS]
+    vehicles = [v if isinstance(v, dict) else {} for v in case["vehicles"][:2]]
+    return tuple((float(v.get("length") or default[0]), float(v.get("width") or default[1])) for v in vehicles)
 
 
 

@@ -243,7 +243,7 @@ def test_report_diagram_text_is_text_in_the_pdf(name):
     text = " ".join(pages_text(built(name))).split(" Diagrams ", 1)[1]
     solved = report.solve(load(name))
     for title, kind, parts in report.FIGURES[solved.page]:
-        fig = report.draw(kind, [solved.results[p] for p in parts], report._dims(solved.case),
+        fig = report.draw(kind, [solved.results[p] for p in parts], sheets.dims_of(solved.case),
                           sheets.vehicle_names(solved.case), solved.system)
         for section in plots.legend_key(fig):
             for _, entry in section["entries"]:
@@ -273,7 +273,7 @@ def test_report_diagram_text_is_literal():
     case = load("pim_example2")
     case["vehicles"][0]["name"] = r"$\alpha$ car"
     solved = report.solve(case)
-    fig = report.literal_text(report.draw("configuration", [solved.results["pim"]], report._dims(case),
+    fig = report.literal_text(report.draw("configuration", [solved.results["pim"]], sheets.dims_of(case),
                                           sheets.vehicle_names(case), "US"))
     texts = [t for t in fig.findobj(lambda a: hasattr(a, "get_parse_math"))]
     assert texts and not any(t.get_parse_math() for t in texts)
