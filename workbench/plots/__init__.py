@@ -29,6 +29,8 @@ One module per diagram family, and three private ones they share:
 - :mod:`.analysis`: the analysis pages' :func:`histogram_figure` (Monte Carlo), :func:`curves_figure` and
   :func:`heatmap_figure` (what-if sweeps);
 - :mod:`.export`: :func:`png_bytes`, :func:`legend_key`, :func:`drawn_key`, :func:`close`;
+- :mod:`.helper`: a second process that draws a diagram while the caller draws another (the Compare page's
+  two new panels after a COLM edit), the same PNG as :func:`figure_png`;
 - ``_figure`` (new figures, the axes helper every diagram draws through, the layout),
   ``_draw`` (colours, arrows, labels, vehicles) and ``_checks`` (the arguments).
 
@@ -59,6 +61,8 @@ angle: from the vehicle's axis to the arrow), ``velocity-pre-i``/``velocity-post
 ``momentum-pre-i``/``momentum-post-i``/``momentum-total``.
 """
 
+import numpy as np
+
 from .analysis import Histogram, Series, curves_figure, heatmap_figure, histogram_figure, plot_histogram
 from ._draw import COLORS, cg_positions, vehicle_corners
 from ._figure import FIGSIZE, new_figure
@@ -74,7 +78,7 @@ from .scenarios import SCENARIO_COLORS, plot_scenario_velocities, scenario_veloc
 from .velocities import plot_velocities, velocity_figure
 
 __all__ = [
-    "figure", "literal_text", "narrow",
+    "figure", "figure_png", "literal_text", "narrow",
     "SCENARIO_COLORS", "plot_scenario_velocities", "scenario_velocity_figure",
     "ARROW_SHARE", "COLORS", "DRAWN_FIELDS", "FIGSIZE", "PANEL_WIDTH", "PRINT_DPI", "PRINT_PNG_COMPRESSION",
     "SCREEN_DPI", "SCREEN_PNG_COMPRESSION",
@@ -96,6 +100,22 @@ def figure(kind: str, results: list, dims: tuple, names: tuple, system: str, leg
 
     with matplotlib.rc_context({"text.parse_math": False}):
         return _figure_of(kind, results, dims, names, system, legend, view)
+
+
+def figure_png(kind: str, results: list, dims: tuple, names: tuple, system: str, dpi: int, legend: bool = True,
+               view: dict | None = None, make=figure) -> tuple[bytes, list[dict]]:
+    """The diagram :func:`figure` makes (or ``make``, called with the same arguments) as PNG bytes at ``dpi``,
+    and its legend as data (:func:`legend_key`); with ``legend=False`` the legend is left out of the image.
+    The figure is closed after. Absurd magnitudes that fail to draw raise, without a warning in the log."""
+    import warnings
+
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        fig = make(kind, results, dims, names, system, legend=legend, view=view)
+        try:
+            return png_bytes(fig, dpi=dpi), legend_key(fig)
+        finally:
+            close(fig)
 
 
 def _figure_of(kind, results, dims, names, system, legend, view):
