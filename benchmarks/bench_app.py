@@ -168,6 +168,10 @@ class Runner:
         self.script_times = _install_script_timer()
         self.at = AppTest.from_file(str(root / "app.py"), default_timeout=120)
         self.run()
+        with contextlib.suppress(ImportError):          # the drawing helper (started by the first run), ready
+            from workbench.plots import helper           # as on a server that has been up a second or two
+
+            helper.shared().wait_ready(60)
 
     def run(self) -> tuple[float, float]:
         """(AppTest.run() time, script time) [s]; the run must not raise."""

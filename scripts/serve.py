@@ -36,7 +36,9 @@ def warm() -> None:
     """Before the server listens: the first uses that the first visitor's page load would otherwise
     wait for (about 0.1-0.4 s of the cold load, benchmarks/README.md "First page load")."""
     from workbench import runtime
+    from workbench.plots import helper
 
+    helper.shared().start()            # the drawing helper warms up in its own process, meanwhile
     runtime.warm_up()                  # the default example solved, tabled (Arrow) and drawn once
     import streamlit.web.bootstrap  # noqa: F401 -- the server's own modules, before the freeze
 

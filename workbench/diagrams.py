@@ -10,16 +10,15 @@ from __future__ import annotations
 import html
 import json
 import logging
-import warnings
 from functools import partial
 from typing import Callable
 
-import numpy as np
 import streamlit as st
 
 from crashcalc import case as cs
 
 from . import export, navigation, plots, session
+from .plots import helper
 from .sheets import dims_of, vehicle_names
 from .text import plain
 
@@ -57,15 +56,9 @@ def draw_figure(kind: str, results: list, dims: tuple, names: tuple, system: str
 
 def figure_png(kind: str, results: list, dims: tuple, names: tuple, system: str, dpi: int,
                legend: bool = True, view: dict | None = None) -> tuple[bytes, list[dict]]:
-    """The diagram as PNG bytes at ``dpi``, and its legend as data (:func:`workbench.plots.legend_key`);
-    with ``legend=False`` the legend is left out of the image. The figure is closed after."""
-    with np.errstate(all="ignore"), warnings.catch_warnings():
-        warnings.simplefilter("ignore")       # absurd magnitudes fail to draw: the page says so, not the log
-        fig = draw_figure(kind, results, dims, names, system, legend=legend, view=view)
-        try:
-            return plots.png_bytes(fig, dpi=dpi), plots.legend_key(fig)
-        finally:
-            plots.close(fig)
+    """The diagram as PNG bytes at ``dpi`` and its legend as data: :func:`workbench.plots.figure_png`,
+    drawn through :func:`draw_figure`."""
+    return plots.figure_png(kind, results, dims, names, system, dpi, legend=legend, view=view, make=draw_figure)
 
 
 def _results_of(sources_json: str, solve: Callable[[dict], object]) -> list:
@@ -97,25 +90,49 @@ def screen_scale() -> float:
 
 @st.cache_data(max_entries=64, show_spinner=False)
 def _screen_png(kind: str, key: str, dims: tuple, names: tuple, system: str, _results: list,
-                _view: dict | None = None, scale: float = 1.0) -> tuple[bytes, list]:
+                _view: dict | None = None, scale: float = 1.0, _first=None, _job=None) -> tuple[bytes, list]:
     """The diagram shown on the page, without its legend (the page shows it as text beside the image,
     :func:`key_html`), and the legend. Cached on ``key`` (``_results`` and ``_view`` are not hashed: the
     key says what they are, :func:`figure_key`): a rerun that does not change what it draws, a page switch,
     or another session on the same case, shows it without drawing. One PNG is about 30-120 kB; at most
-    64 are kept. ``scale``: see :func:`screen_scale`."""
+    64 are kept. ``scale``: see :func:`screen_scale`.
+
+    On a cache miss only: ``_first()`` is called before drawing, and ``_job`` (a list holding at most one
+    :class:`workbench.plots.helper.Job` or None) is the helper's drawing of this diagram, used unless the helper
+    failed (see :func:`_compare_panels`)."""
+    if _first is not None:
+        _first()
+    job = _job[0] if _job else None
+    if job is not None:
+        try:
+            return job.png()
+        except helper.HelperUnavailable as exc:
+            logging.getLogger(__name__).info("drawing %s here: %s", kind, exc)
     with plots.narrow(scale):
         return figure_png(kind, _results, dims, names, system, plots.SCREEN_DPI, legend=False, view=_view)
 
 
 def _compare_panels(results: list, dims: tuple, names: tuple, system: str) -> list[tuple[bytes, list]]:
     """The two panels of the COLM-vs-PIM impulse diagram, each drawn (and cached) on its own: a change that
-    leaves one result and the shared scale alone (a PIM input, mostly) draws the other panel only."""
+    leaves one result and the shared scale alone (a PIM input, mostly) draws the other panel only.
+
+    When the COLM panel must be drawn, the PIM one nearly always must too (PIM starts from the speeds COLM
+    solves): the drawing helper (:mod:`workbench.plots.helper`) is then asked for the PIM panel before this
+    thread draws the COLM one, and the two are drawn at once. If the PIM panel turns out to be cached, the
+    helper's drawing is simply not used; if the helper cannot take it, this thread draws both."""
     view = plots.compare_impulse_view(results[0], results[1], dims)
-    out = []
-    for res, what in zip(results, ("impulse_colm", "impulse_pim")):
-        key = json.dumps({"panel": what, "drawn": plots.drawn_key(res, what), "view": view})
-        out.append(_screen_png("compare_panel", key, dims, names, system, [res], view, screen_scale()))
-    return out
+    scale = screen_scale()
+    keys = [json.dumps({"panel": what, "drawn": plots.drawn_key(res, what), "view": view})
+            for res, what in zip(results, ("impulse_colm", "impulse_pim"))]
+    job: list = []
+
+    def ask_helper():
+        job.append(helper.shared().submit("compare_panel", [results[1]], dims, names, system, plots.SCREEN_DPI,
+                                          legend=False, view=view, scale=scale))
+
+    colm = _screen_png("compare_panel", keys[0], dims, names, system, [results[0]], view, scale, _first=ask_helper)
+    pim = _screen_png("compare_panel", keys[1], dims, names, system, [results[1]], view, scale, _job=job)
+    return [colm, pim]
 
 
 def print_png(kind: str, sources_json: str, dims: tuple, names: tuple, system: str) -> bytes:

@@ -1,6 +1,8 @@
 """Process-wide set-up of the workbench server, done once by the entry point (app.py).
 
 * matplotlib's Agg backend: no GUI backend on a server (the figures have their own Agg canvas anyway).
+* the drawing helper (:mod:`workbench.plots.helper`): a process that draws the Compare page's second new
+  panel while the page's thread draws the first, started here (it is ready 1-2 s later).
 * ``gc.freeze()``: what is imported by the first run (Streamlit, pandas, matplotlib, pint's registry,
   crashcalc: about 190,000 objects) lives as long as the server. Freezing it puts it out of the garbage
   collector's reach, so the full collection Streamlit makes after every script run scans only what the
@@ -30,6 +32,9 @@ def setup() -> None:
     import pandas  # noqa: F401 -- imported before the freeze, with the rest of what every run uses
 
     from workbench import diagrams, export, plots, sheets  # noqa: F401
+    from workbench.plots import helper
+
+    helper.shared().start()         # a second process for a second diagram (returns at once)
     gc.freeze()
     _DONE = True
 

@@ -23,15 +23,24 @@ def deferred(monkeypatch) -> dict:
 
 @pytest.fixture
 def drawn(monkeypatch) -> list[str]:
-    """The kinds of every diagram drawn for the page (cache misses), in order."""
+    """The kinds of every diagram drawn for the page (cache misses), in order; one the drawing helper
+    took (workbench.plots.helper) as "helper:<kind>"."""
     from workbench import diagrams as ui
+    from workbench.plots import helper
 
     kinds = []
-    real = ui.draw_figure
+    real, real_submit = ui.draw_figure, helper.Helper.submit
 
     def counting(kind, *args, **kwargs):
         kinds.append(kind)
         return real(kind, *args, **kwargs)
 
+    def submitting(self, kind, *args, **kwargs):
+        job = real_submit(self, kind, *args, **kwargs)
+        if job is not None:
+            kinds.append(f"helper:{kind}")
+        return job
+
     monkeypatch.setattr(ui, "draw_figure", counting)
+    monkeypatch.setattr(helper.Helper, "submit", submitting)
     return kinds

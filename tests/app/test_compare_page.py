@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+import streamlit as st
 
 from crashcalc import case as cs
 from tests.app.helpers import (diagram_keys, diagram_selector, errors, load_example, number, run, start, warnings,
@@ -10,6 +11,7 @@ from tests.app.helpers import (diagram_keys, diagram_selector, errors, load_exam
 from tests.article import TABLE1
 from tests.helpers import EXAMPLES, matches_printed
 from workbench import sheets, tables
+from workbench.plots import helper
 from workbench.text import plain
 
 COLM_COL, PIM_COL = sheets.COMPARE_COLUMNS[:2]
@@ -155,6 +157,53 @@ def test_a_pim_sheet_change_draws_only_the_pim_panel(drawn):
     new = [i.value[0] for i in at.image]
     assert new[0] == urls[0] and new[1] != urls[1]                          # COLM panel kept, PIM redrawn
     assert not errors(at)
+
+
+def _colm_edit_on_compare(value: float):
+    """A new session whose COLM sheet's f1 is ``value``, on the Compare page: both panels are new."""
+    at = start("pages/colm.py")
+    widget(at, "colm", "vehicles.0.drag_factor").set_value(value)
+    run(at)
+    at.switch_page("pages/compare.py")
+    return at
+
+
+def test_a_colm_change_draws_the_pim_panel_in_the_helper_the_same_as_here(drawn):
+    """Both panels are new: the helper draws the PIM one while the page draws the COLM one. The images are
+    the ones a page without the helper shows (a media URL is named by its file's content)."""
+    h = helper.shared()
+    assert h.start() and h.wait_ready(60), h.stopped_because
+    at = _colm_edit_on_compare(0.5173)                        # a case no other test draws
+    before = len(drawn)
+    run(at)
+    assert drawn[before:] == ["helper:compare_panel", "compare_panel"]
+    assert len(at.image) == 2 and not errors(at)
+    with_helper = [i.value[0] for i in at.image]
+    st.cache_data.clear()
+    h.stop("the test draws without it")
+    try:
+        at = _colm_edit_on_compare(0.5173)
+        before = len(drawn)
+        run(at)
+        assert drawn[before:] == ["compare_panel", "compare_panel"]       # no helper: both drawn here
+        assert [i.value[0] for i in at.image] == with_helper and not errors(at)
+    finally:
+        assert h.start()
+
+
+def test_a_helper_that_fails_its_job_leaves_the_panel_drawn_here(drawn, monkeypatch):
+    h = helper.shared()
+    assert h.start() and h.wait_ready(60), h.stopped_because
+
+    def fails(self, timeout=helper.TIMEOUT):
+        raise helper.HelperUnavailable("the drawing helper stopped (a test)")
+
+    monkeypatch.setattr(helper.Job, "png", fails)
+    at = _colm_edit_on_compare(0.5191)
+    before = len(drawn)
+    run(at)
+    assert drawn[before:] == ["helper:compare_panel", "compare_panel", "compare_panel"]
+    assert len(at.image) == 2 and not errors(at)
 
 
 def test_different_crush_angles_are_explained():
