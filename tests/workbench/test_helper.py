@@ -99,6 +99,20 @@ def test_a_helper_that_dies_fails_its_job_and_can_be_started_again(panel):
     h.stop()
 
 
+def test_a_helper_that_works_again_may_fail_again(panel):
+    """The restart limit counts failures in a row: one drawing made, and a later failure restarts it."""
+    args, kwargs = panel
+    h = _ready()
+    try:
+        for _ in range(helper.RESTARTS + 2):
+            assert h.submit(*args, **kwargs).png()                 # a drawing made
+            h.stop("a test")
+            assert h.submit(*args, **kwargs) is None               # restarts it
+            assert h.wait_ready(60), h.stopped_because
+    finally:
+        h.stop()
+
+
 def test_a_helper_that_hangs_is_stopped_after_the_timeout(panel):
     args, kwargs = panel
     h = _ready(_fake("import time; time.sleep(600)"))
@@ -147,3 +161,16 @@ def test_the_helper_exits_when_the_server_goes():
     assert proc.wait(timeout=60) == 0
     assert proc.stdout.read() == b""                                 # nothing but answers on the pipe
     assert b"Traceback" not in proc.stderr.read()
+
+
+def test_a_job_that_cannot_be_sent_is_the_callers(panel):
+    """An argument pickle refuses (a function here): None, the caller draws; the helper starts again after."""
+    args, kwargs = panel
+    h = _ready()
+    try:
+        assert h.submit("compare_panel", [lambda: 0], *args[2:], **kwargs) is None
+        assert "could not be sent" in h.stopped_because
+        assert h.submit(*args, **kwargs) is None and h.wait_ready(60)          # restarted for the next job
+        assert h.submit(*args, **kwargs).png() == plots.figure_png(*args, **kwargs)
+    finally:
+        h.stop()

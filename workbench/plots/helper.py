@@ -1,16 +1,18 @@
-"""A second process that draws a diagram while the page's own thread draws another.
+"""A second process that draws a diagram while the page's own thread does the rest of its run.
 
-The Compare page shows two new panels after a COLM input changes (its PIM result starts from the speeds COLM
-solves, so both results change). Drawing is pure Python in matplotlib, under the GIL: two threads take as long
-as one thread drawing both. A process of its own draws the second panel on the machine's other core, so the
-rerun waits for one drawing instead of two (benchmarks/README.md, "App responsiveness").
+Drawing is pure Python in matplotlib, under the GIL: a thread of its own would not draw any sooner. A process
+of its own draws on the machine's other core. A worksheet page asks it for its diagram as soon as it knows its
+results (:func:`workbench.diagrams.prefetch`) and shows its inputs and tables meanwhile; the Compare page, after
+a COLM edit, has it draw one of its two new panels while it draws the other. A rerun then waits for about the
+longer of the two halves instead of their sum (benchmarks/README.md, "App responsiveness").
 
 The helper is only ever an optimisation, never a reason for a diagram to be missing or different: whenever it is
 switched off, not started, not yet ready, busy (with another session's panel), broken, or slower than
 :data:`TIMEOUT`, :meth:`Helper.submit` returns None or the job's :meth:`Job.png` raises
 :class:`HelperUnavailable`, and the caller draws the diagram itself. It draws with the same function the page
 does (:func:`workbench.plots.figure_png`), so its PNG is byte for byte the caller's. A helper that fails is
-stopped; it is started again at most :data:`RESTARTS` times in a server's life.
+stopped; it is started again at the next request, at most :data:`RESTARTS` times in a row without a
+drawing made.
 
 Messages on the helper's pipes are pickles (the parent's own child process, nothing else writes there), each
 after its length as 8 bytes. The helper exits when its standard input closes, so it never outlives the server.
@@ -21,6 +23,7 @@ after its length as 8 bytes. The helper exits when its standard input closes, so
 from __future__ import annotations
 
 import atexit
+import contextlib
 import os
 import pickle
 import struct
@@ -33,7 +36,8 @@ from pathlib import Path
 
 #: Longest wait for the helper's drawing [s]; a helper slower than this is stopped and the caller draws.
 TIMEOUT = 10.0
-#: Times a failed helper is started again before the server draws everything itself.
+#: Times a failed helper is started again, without a drawing made in between, before the server draws
+#: everything itself.
 RESTARTS = 3
 #: Environment variable that switches the helper off ("0", "off", "false", "no").
 SWITCH = "CRASHCALC_DRAW_HELPER"
@@ -72,8 +76,16 @@ def enabled() -> bool:
 class Job:
     """A diagram the helper is drawing: :meth:`png` waits for it."""
 
-    def __init__(self, helper: "Helper", future: Future):
-        self._helper, self._future = helper, future
+    def __init__(self, helper: "Helper", future: Future, proc=None):
+        self._helper, self._future, self._proc = helper, future, proc
+
+    def when_done(self, callback) -> None:
+        """Call ``callback(value)`` once the job ends (in the helper's reader thread, or here if it has ended):
+        ``value`` is what :meth:`png` returns, or None if the helper failed."""
+        def call(future: Future) -> None:
+            callback(None if future.exception() is not None else future.result())
+
+        self._future.add_done_callback(call)
 
     def png(self, timeout: float = TIMEOUT) -> tuple[bytes, list]:
         """(PNG bytes, legend key) as :func:`workbench.plots.figure_png` returns them; raises
@@ -81,7 +93,7 @@ class Job:
         try:
             return self._future.result(timeout)
         except FutureTimeout:
-            self._helper.stop(f"no answer within {timeout:g} s")
+            self._helper.stop(f"no answer within {timeout:g} s", only=self._proc)
             raise HelperUnavailable("the drawing helper did not answer in time") from None
 
 
@@ -94,7 +106,8 @@ class Helper:
         self._proc: subprocess.Popen | None = None
         self._ready = threading.Event()
         self._pending: Future | None = None
-        self._starts = 0
+        self._starts = 0            # starts since the last drawing made
+        self._started = False
         self.stopped_because = ""
 
     # -- life ------------------------------------------------------------------------------------------------
@@ -107,6 +120,7 @@ class Helper:
             if not enabled() or self._starts > RESTARTS:
                 return False
             self._starts += 1
+            self._started = True
             self._ready.clear()
             env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(_ROOT), os.environ.get("PYTHONPATH")])))
             try:
@@ -127,15 +141,19 @@ class Helper:
     def ready(self) -> bool:
         return self._ready.is_set()
 
-    def stop(self, reason: str = "stopped") -> None:
-        """Stop the helper; a drawing it was making fails (its caller draws instead)."""
+    def stop(self, reason: str = "stopped", only=None) -> None:
+        """Stop the helper (if ``only`` is given: only if that process is still the helper); a drawing it was
+        making fails (its caller draws instead)."""
         with self._lock:
+            if only is not None and self._proc is not only:
+                return
             proc, self._proc = self._proc, None
             self._ready.clear()
             self.stopped_because = reason
         if proc is not None:
             proc.kill()
-            proc.wait()
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                proc.wait(5)
         self._fail_pending(reason)
 
     def _fail_pending(self, reason: str) -> None:
@@ -159,6 +177,7 @@ class Helper:
                     continue
                 status, value = message
                 if status == "ok":
+                    self._starts = 0                # it works: a later failure may restart it again
                     pending.set_result(value)
                 else:
                     pending.set_exception(HelperUnavailable(f"the drawing helper failed: {value}"))
@@ -173,7 +192,8 @@ class Helper:
                 self._ready.clear()
                 self.stopped_because = reason
         proc.kill()
-        proc.wait()
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            proc.wait(5)
         if mine:
             self._fail_pending(reason)
 
@@ -185,19 +205,21 @@ class Helper:
         A helper that was started and has stopped is started again (ready for a later job)."""
         with self._lock:
             proc = self._proc
-            if proc is not None and self._ready.is_set() and self._pending is None:
+            free = proc is not None and self._ready.is_set() and self._pending is None
+            if free:
                 future: Future = Future()
-                self._pending = future
-                try:
-                    _send(proc.stdin, (kind, results, dims, names, system, dpi, legend, view, scale))
-                except (OSError, ValueError, pickle.PicklingError):
-                    self._pending = None
-                    return None
-                return Job(self, future)
-            again = proc is None and 0 < self._starts <= RESTARTS
-        if again:
-            self.start()
-        return None
+                self._pending = future          # the helper is this job's, until it answers or stops
+            again = proc is None and self._started and self._starts <= RESTARTS
+        if not free:
+            if again:
+                self.start()
+            return None
+        try:                                    # written outside the lock: the answers' reader never waits for it
+            _send(proc.stdin, (kind, results, dims, names, system, dpi, legend, view, scale))
+        except Exception as exc:  # noqa: BLE001 -- a closed pipe, an argument pickle refuses: the caller draws
+            self.stop(f"the job could not be sent ({type(exc).__name__})", only=proc)
+            return None
+        return Job(self, future, proc)
 
 
 _SHARED = Helper()
