@@ -11,6 +11,8 @@ layout.header("Point mass (COLM)",
               "(conservation of linear momentum), with restitution, impulse, energy, \u0394V and PDOF: the sheet "
               "of Fig. 3 of Brach & Brach (2007).")
 form = Form("colm")
+sources = diagrams.sheet_sources("colm", form.entry.draft)
+diagrams.prefetch("colm", form.entry.draft, sources)       # drawn on the other core while the page shows the rest
 SEPARATION = {"rest": "Travel to rest", "speed": "Separation speed", "travel": "Travel segments"}
 fixed = layout.is_fixed(form)
 closure = layout.colm_closure(form)
@@ -98,5 +100,5 @@ if result is not None:
     st.subheader("Results")
     layout.axes_note(form, "results")
     tables.show_tables(table_list)
-    diagrams.diagrams("colm", form.entry.draft, {key: [(form.entry.draft, None)] for key in diagrams.DIAGRAMS["colm"]})
+    diagrams.diagrams("colm", form.entry.draft, sources)
     tables.downloads(form.entry.draft, table_list, result.warnings, page="colm")

@@ -66,11 +66,13 @@ else:
         sources, inputs = [(colm, None), (pim, None)], [("COLM sheet", colm), ("PIM sheet", pim)]
 
 if pair is not None:
+    shown = {"compare_impulse": sources, "configuration": sources[1:], "velocity_colm": sources[:1],
+             "velocity_pim": sources[1:]}
+    diagrams.prefetch("compare", both, shown)          # drawn on the other core while the table is shown
     tables.show_warnings(pair[0].warnings, "COLM: ")
     tables.show_warnings(pair[1].warnings, "PIM: ")
     table = sheets.compare_table(*pair)
     st.subheader(plain(table.title))
     tables.show_table(table)
-    diagrams.diagrams("compare", both, {"compare_impulse": sources, "configuration": sources[1:],
-                                        "velocity_colm": sources[:1], "velocity_pim": sources[1:]})
+    diagrams.diagrams("compare", both, shown)
     tables.downloads(both, [table], (*pair[0].warnings, *pair[1].warnings), inputs, page="compare")

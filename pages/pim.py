@@ -12,6 +12,8 @@ layout.header("Planar impact (PIM)",
               "ratio \u03bc \u2192 final velocities, yaw rates, energy loss, impulse, \u0394V and PDOF: the "
               "sheets of Figs. 8 and 10 of Brach & Brach (2007).")
 form = Form("pim")
+sources = diagrams.sheet_sources("pim", form.entry.draft)
+diagrams.prefetch("pim", form.entry.draft, sources)       # drawn on the other core while the page shows the rest
 fixed = layout.is_fixed(form)
 RATIO = {"percent": "% of \u03bc0", "absolute": "Value", "friction": "Available friction \u03bcf"}
 RATIO_HELP = ("\u03bc0 is the critical ratio: the tangential relative velocity at C ends at zero. With the available "
@@ -90,5 +92,5 @@ if result is not None:
             tables.show_table(by_key[key])
     tables.show_tables([by_key["speeds"], by_key["impulse"]])
     tables.show_table(by_key["energy"])
-    diagrams.diagrams("pim", form.entry.draft, {key: [(form.entry.draft, None)] for key in diagrams.DIAGRAMS["pim"]})
+    diagrams.diagrams("pim", form.entry.draft, sources)
     tables.downloads(form.entry.draft, table_list, result.warnings, page="pim")

@@ -7,9 +7,12 @@ the PNGs on what they show, and lays them out.
 
 from __future__ import annotations
 
+import dataclasses
 import html
 import json
 import logging
+import threading
+from collections import OrderedDict
 from functools import partial
 from typing import Callable
 
@@ -88,51 +91,138 @@ def screen_scale() -> float:
     return PRESENTATION_SCALE if st.session_state.get("presentation") else 1.0
 
 
-@st.cache_data(max_entries=64, show_spinner=False)
-def _screen_png(kind: str, key: str, dims: tuple, names: tuple, system: str, _results: list,
-                _view: dict | None = None, scale: float = 1.0, _first=None, _job=None) -> tuple[bytes, list]:
-    """The diagram shown on the page, without its legend (the page shows it as text beside the image,
-    :func:`key_html`), and the legend. Cached on ``key`` (``_results`` and ``_view`` are not hashed: the
-    key says what they are, :func:`figure_key`): a rerun that does not change what it draws, a page switch,
-    or another session on the same case, shows it without drawing. One PNG is about 30-120 kB; at most
-    64 are kept. ``scale``: see :func:`screen_scale`.
+class _PNGs:
+    """The diagrams shown on the pages, shared by every session of the server: what a diagram shows (a
+    :class:`Panel`'s ``ident``) -> (PNG bytes, legend key), the :data:`SIZE` last used. A rerun that does not
+    change what it draws, a page switch, or another session on the same case, shows it without drawing.
+    A plain LRU dictionary rather than ``st.cache_data``: the page must know whether a diagram is kept
+    before asking the drawing helper for it (:func:`prefetch`)."""
 
-    On a cache miss only: ``_first()`` is called before drawing, and ``_job`` (a list holding at most one
-    :class:`workbench.plots.helper.Job` or None) is the helper's drawing of this diagram, used unless the helper
-    failed (see :func:`_compare_panels`)."""
-    if _first is not None:
-        _first()
-    job = _job[0] if _job else None
+    #: PNGs kept (one is about 30-120 kB).
+    SIZE = 64
+
+    def __init__(self):
+        self._items: OrderedDict = OrderedDict()
+        self._lock = threading.Lock()
+
+    def get(self, ident: tuple):
+        with self._lock:
+            value = self._items.get(ident)
+            if value is not None:
+                self._items.move_to_end(ident)
+            return value
+
+    def __contains__(self, ident: tuple) -> bool:
+        with self._lock:
+            return ident in self._items
+
+    def put(self, ident: tuple, value) -> None:
+        with self._lock:
+            self._items[ident] = value
+            self._items.move_to_end(ident)
+            while len(self._items) > self.SIZE:
+                self._items.popitem(last=False)
+
+    def clear(self) -> None:
+        with self._lock:
+            self._items.clear()
+
+
+_PNGS = _PNGs()
+#: The diagrams the drawing helper is drawing: ident -> Job (each puts its PNG in :data:`_PNGS` when done).
+_DRAWING: dict[tuple, helper.Job] = {}
+_DRAWING_LOCK = threading.Lock()
+
+
+@dataclasses.dataclass(frozen=True)
+class Panel:
+    """One image of a diagram as the page shows it (no legend: the page shows it as text, :func:`key_html`):
+    what :func:`figure_png` draws, and ``ident``, what it shows (:func:`figure_key` and the rest of the
+    arguments; the results and the view are not in it: the key says what they are)."""
+    kind: str
+    results: list
+    dims: tuple
+    names: tuple
+    system: str
+    view: dict | None
+    scale: float
+    ident: tuple
+
+    @classmethod
+    def of(cls, kind, key, results, dims, names, system, view=None, scale=1.0) -> "Panel":
+        return cls(kind, results, dims, names, system, view, scale, (kind, key, dims, names, system, scale))
+
+    @property
+    def kept(self) -> bool:
+        """Drawn already, or being drawn by the helper."""
+        with _DRAWING_LOCK:
+            if self.ident in _DRAWING:
+                return True
+        return self.ident in _PNGS
+
+
+def _panels(kind: str, sources_json: str, results: list, dims: tuple, names: tuple, system: str) -> list[Panel]:
+    """The images of a diagram: one, or the two panels of the COLM-vs-PIM impulse diagram, each drawn (and
+    kept) on its own, so that a change that leaves one result and the shared scale alone (a PIM input,
+    mostly) draws the other panel only."""
+    scale = screen_scale()
+    if kind != "compare_impulse":
+        return [Panel.of(kind, figure_key(kind, sources_json, results), results, dims, names, system, scale=scale)]
+    view = plots.compare_impulse_view(results[0], results[1], dims)
+    return [Panel.of("compare_panel", json.dumps({"panel": what, "drawn": plots.drawn_key(res, what), "view": view}),
+                     [res], dims, names, system, view, scale)
+            for res, what in zip(results, ("impulse_colm", "impulse_pim"))]
+
+
+def _ask_helper(panel: Panel) -> bool:
+    """Have the drawing helper (:mod:`workbench.plots.helper`) draw ``panel`` into :data:`_PNGS`, unless it is
+    kept already; whether the helper took it (when it is busy, off or not ready the page draws it)."""
+    if panel.kept:
+        return False
+    job = helper.shared().submit(panel.kind, panel.results, panel.dims, panel.names, panel.system, plots.SCREEN_DPI,
+                                 legend=False, view=panel.view, scale=panel.scale)
+    if job is None:
+        return False
+    with _DRAWING_LOCK:
+        _DRAWING[panel.ident] = job
+
+    def done(value):                         # in the helper's reader thread; None: it failed
+        if value is not None:
+            _PNGS.put(panel.ident, value)
+        with _DRAWING_LOCK:
+            _DRAWING.pop(panel.ident, None)
+
+    job.when_done(done)
+    return True
+
+
+def _screen_png(panel: Panel) -> tuple[bytes, list]:
+    """The panel's image and legend: kept (:data:`_PNGS`), else the helper's drawing of it if it is making
+    one, else drawn here."""
+    value = _PNGS.get(panel.ident)
+    if value is not None:
+        return value
+    with _DRAWING_LOCK:
+        job = _DRAWING.get(panel.ident)
     if job is not None:
         try:
             return job.png()
         except helper.HelperUnavailable as exc:
-            logging.getLogger(__name__).info("drawing %s here: %s", kind, exc)
-    with plots.narrow(scale):
-        return figure_png(kind, _results, dims, names, system, plots.SCREEN_DPI, legend=False, view=_view)
+            logging.getLogger(__name__).info("drawing %s here: %s", panel.kind, exc)
+    with plots.narrow(panel.scale):
+        value = figure_png(panel.kind, panel.results, panel.dims, panel.names, panel.system, plots.SCREEN_DPI,
+                           legend=False, view=panel.view)
+    _PNGS.put(panel.ident, value)
+    return value
 
 
-def _compare_panels(results: list, dims: tuple, names: tuple, system: str) -> list[tuple[bytes, list]]:
-    """The two panels of the COLM-vs-PIM impulse diagram, each drawn (and cached) on its own: a change that
-    leaves one result and the shared scale alone (a PIM input, mostly) draws the other panel only.
-
-    When the COLM panel must be drawn, the PIM one nearly always must too (PIM starts from the speeds COLM
-    solves): the drawing helper (:mod:`workbench.plots.helper`) is then asked for the PIM panel before this
-    thread draws the COLM one, and the two are drawn at once. If the PIM panel turns out to be cached, the
-    helper's drawing is simply not used; if the helper cannot take it, this thread draws both."""
-    view = plots.compare_impulse_view(results[0], results[1], dims)
-    scale = screen_scale()
-    keys = [json.dumps({"panel": what, "drawn": plots.drawn_key(res, what), "view": view})
-            for res, what in zip(results, ("impulse_colm", "impulse_pim"))]
-    job: list = []
-
-    def ask_helper():
-        job.append(helper.shared().submit("compare_panel", [results[1]], dims, names, system, plots.SCREEN_DPI,
-                                          legend=False, view=view, scale=scale))
-
-    colm = _screen_png("compare_panel", keys[0], dims, names, system, [results[0]], view, scale, _first=ask_helper)
-    pim = _screen_png("compare_panel", keys[1], dims, names, system, [results[1]], view, scale, _job=job)
-    return [colm, pim]
+def _draw(panels: list[Panel]) -> list[tuple[bytes, list]]:
+    """Every panel's image; when more than one must be drawn (the Compare page's two after a COLM edit), the
+    last one by the helper while this thread draws the others."""
+    new = [p for p in panels if not p.kept]
+    if len(new) > 1:
+        _ask_helper(new[-1])
+    return [_screen_png(p) for p in panels]
 
 
 def print_png(kind: str, sources_json: str, dims: tuple, names: tuple, system: str) -> bytes:
@@ -174,17 +264,45 @@ def key_html(key: list[dict], headings: bool = False) -> str:
             + "".join(out) + "</div>")
 
 
+def sheet_sources(page: str, case: dict) -> dict[str, list[tuple[dict, None]]]:
+    """The ``sources`` of a worksheet page's diagrams (:func:`diagrams`): each shows the sheet's case."""
+    return {key: [(case, None)] for key in DIAGRAMS[page]}
+
+
+def _plan(page: str, case: dict, sources: dict[str, list[tuple[dict, str | None]]]):
+    """What :func:`diagrams` needs of its arguments: (units, dims, names, the sources as JSON per diagram)."""
+    system, dims, names = case.get("units", "US"), dims_of(case), vehicle_names(case)
+    return system, dims, names, {k: json.dumps([[c, p] for c, p in sources[k]]) for k in DIAGRAMS[page]}
+
+
+def prefetch(page: str, case: dict, sources: dict[str, list[tuple[dict, str | None]]]) -> None:
+    """Have the drawing helper start on the diagram :func:`diagrams` will show (the same arguments), if it is
+    not kept: called as soon as a page knows its results, before its inputs and tables are shown, so that
+    the diagram is drawn on the other core meanwhile. Does nothing if the helper cannot take it, and never
+    fails: :func:`diagrams` draws (or explains) whatever is not ready."""
+    try:
+        system, dims, names, jsons = _plan(page, case, sources)
+        choice = _current_choice(page, DIAGRAMS[page])
+        kind = DIAGRAMS[page][choice][1]
+        panels = [p for p in _panels(kind, jsons[choice], _results_of(jsons[choice], _solved), dims, names, system)
+                  if not p.kept]
+        if panels:
+            _ask_helper(panels[-1])      # of two, the last: the page draws the first itself
+    except Exception as exc:  # noqa: BLE001 -- an optimisation; diagrams() reports any problem
+        logging.getLogger(__name__).debug("no prefetch of the %s diagram: %r", page, exc)
+
+
 def diagrams(page: str, case: dict, sources: dict[str, list[tuple[dict, str | None]]]) -> None:
     """The page's diagrams: a selector, the chosen diagram with its key (drawn only when what it shows
     changes), and a PNG download of every diagram (drawn when clicked, at print resolution, with the key).
 
     ``sources`` gives, per key of :data:`DIAGRAMS` ``[page]``, the solved case(s) the diagram shows:
     (case, None) or (compare case, "colm" / "pim"). ``case`` names the files and gives the units,
-    outlines and vehicle names.
+    outlines and vehicle names. :func:`prefetch` with the same arguments, earlier in the page, has the
+    diagram drawn meanwhile.
     """
     specs = DIAGRAMS[page]
-    system, dims, names = case.get("units", "US"), dims_of(case), vehicle_names(case)
-    jsons = {k: json.dumps([[c, p] for c, p in sources[k]]) for k in specs}
+    system, dims, names, jsons = _plan(page, case, sources)
     st.subheader("Diagrams")
     choice = _diagram_choice(page, specs)
     title, kind, _ = specs[choice]
@@ -211,12 +329,7 @@ def diagrams(page: str, case: dict, sources: dict[str, list[tuple[dict, str | No
 def _show_diagram(title: str, kind: str, sources_json: str, dims: tuple, names: tuple, system: str) -> list:
     """The diagram's image(s), or an error message (never an exception: the tables stay); its key."""
     try:
-        results = _results_of(sources_json, _solved)
-        if kind == "compare_impulse":
-            panels = _compare_panels(results, dims, names, system)
-        else:
-            panels = [_screen_png(kind, figure_key(kind, sources_json, results), dims, names, system, results,
-                                  scale=screen_scale())]
+        panels = _draw(_panels(kind, sources_json, _results_of(sources_json, _solved), dims, names, system))
     except Exception as exc:    # a diagram must never take the page (and its tables) down
         logging.getLogger(__name__).info("diagram %s not drawn: %r", kind, exc)
         st.error(f"The diagram \"{plain(title)}\" could not be drawn: {plain(exc)}")
@@ -233,10 +346,17 @@ def _diagram_choice(page: str, specs: dict) -> str:
     ss = st.session_state
     key, keep = f"diagram:{page}", f"diagram_choice:{page}"      # a widget's state ends with its page
     if ss.get(key) not in specs:
-        ss[key] = ss.get(keep) if ss.get(keep) in specs else next(iter(specs))
+        ss[key] = _current_choice(page, specs)
     choice = st.segmented_control("Diagram", tuple(specs), format_func=lambda k: specs[k][0], key=key,
                                   required=True, label_visibility="collapsed")
     ss[keep] = choice
     return choice
 
 
+def _current_choice(page: str, specs: dict) -> str:
+    """The diagram the selector shows in this run: its state, else the page's last choice, else the first."""
+    ss = st.session_state
+    key, keep = f"diagram:{page}", f"diagram_choice:{page}"
+    if ss.get(key) in specs:
+        return ss[key]
+    return ss.get(keep) if ss.get(keep) in specs else next(iter(specs))

@@ -1,8 +1,8 @@
 """Process-wide set-up of the workbench server, done once by the entry point (app.py).
 
 * matplotlib's Agg backend: no GUI backend on a server (the figures have their own Agg canvas anyway).
-* the drawing helper (:mod:`workbench.plots.helper`): a process that draws the Compare page's second new
-  panel while the page's thread draws the first, started here (it is ready 1-2 s later).
+* the drawing helper (:mod:`workbench.plots.helper`): a process that draws a page's diagram while the page's
+  thread shows the rest, started here (it is ready about 1 s later).
 * ``gc.freeze()``: what is imported by the first run (Streamlit, pandas, matplotlib, pint's registry,
   crashcalc: about 190,000 objects) lives as long as the server. Freezing it puts it out of the garbage
   collector's reach, so the full collection Streamlit makes after every script run scans only what the
@@ -34,7 +34,7 @@ def setup() -> None:
     from workbench import diagrams, export, plots, sheets  # noqa: F401
     from workbench.plots import helper
 
-    helper.shared().start()         # a second process for a second diagram (returns at once)
+    helper.shared().start()         # a second process that draws the diagrams (returns at once)
     gc.freeze()
     _DONE = True
 

@@ -21,24 +21,34 @@ def deferred(monkeypatch) -> dict:
     return made
 
 
+class Drawn(list):
+    """The kinds of the diagrams drawn, in order, wherever they were drawn; ``helper`` lists the ones the
+    drawing helper took (workbench.plots.helper), ``here`` the ones drawn in the page's thread."""
+
+    def __init__(self):
+        super().__init__()
+        self.helper, self.here = [], []
+
+
 @pytest.fixture
-def drawn(monkeypatch) -> list[str]:
-    """The kinds of every diagram drawn for the page (cache misses), in order; one the drawing helper
-    took (workbench.plots.helper) as "helper:<kind>"."""
+def drawn(monkeypatch) -> Drawn:
+    """The kinds of every diagram drawn for the page (cache misses), in order (:class:`Drawn`)."""
     from workbench import diagrams as ui
     from workbench.plots import helper
 
-    kinds = []
+    kinds = Drawn()
     real, real_submit = ui.draw_figure, helper.Helper.submit
 
     def counting(kind, *args, **kwargs):
         kinds.append(kind)
+        kinds.here.append(kind)
         return real(kind, *args, **kwargs)
 
     def submitting(self, kind, *args, **kwargs):
         job = real_submit(self, kind, *args, **kwargs)
         if job is not None:
-            kinds.append(f"helper:{kind}")
+            kinds.append(kind)
+            kinds.helper.append(kind)
         return job
 
     monkeypatch.setattr(ui, "draw_figure", counting)

@@ -14,6 +14,7 @@ from tests.app.helpers import (successes, result_tables, form_choice, case_of, d
 from tests.article import COLM_CONTINUED_TEXT, COLM_EXAMPLE1, FIG3, FIG3_SCI
 from tests.helpers import EXAMPLES, matches_printed
 from workbench import diagrams, export, plots, sheets
+from workbench.plots import helper
 
 
 def test_brach2007_fig3_every_printed_value_on_the_page():
@@ -168,6 +169,39 @@ def test_a_changed_input_draws_only_the_diagram_shown(drawn):
     run(at)
     assert drawn[before:] == ["impulse", "momentum"]
     assert len(at.image) == 1 and not at.exception
+
+
+def test_the_helper_draws_the_new_diagram_while_the_page_shows_the_rest(drawn):
+    """After an edit the page asks the drawing helper for its diagram before it shows its inputs and tables,
+    and shows the helper's image: the one it would draw itself (a media URL is named by its content)."""
+    h = helper.shared()
+    assert h.start() and h.wait_ready(60), h.stopped_because
+    at = start()
+    widget(at, "colm", "vehicles.0.drag_factor").set_value(0.6071)      # a case no other test draws
+    mark = len(drawn.here), len(drawn.helper)
+    run(at)
+    assert drawn.helper[mark[1]:] == ["impulse"] and drawn.here[mark[0]:] == []
+    assert len(at.image) == 1 and not errors(at)
+    from_helper = at.image[0].value[0]
+    diagrams._PNGS.clear()
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv(helper.SWITCH, "0")
+        h.stop("the test draws without it")
+        at = start()
+        widget(at, "colm", "vehicles.0.drag_factor").set_value(0.6071)
+        mark = len(drawn.here), len(drawn.helper)
+        run(at)
+        assert drawn.here[mark[0]:] == ["impulse"] and drawn.helper[mark[1]:] == []
+        assert at.image[0].value[0] == from_helper
+    assert h.start()
+
+
+def test_a_case_that_cannot_be_solved_asks_the_helper_for_nothing(drawn):
+    at = start()
+    widget(at, "colm", "vehicles.0.weight").set_value(None)              # emptied: the sheet has a problem
+    mark = len(drawn)
+    run(at)
+    assert drawn[mark:] == [] and not at.exception and len(at.image) == 0 and errors(at)
 
 
 def test_downloads_are_made_when_clicked(deferred):

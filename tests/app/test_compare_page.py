@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import pytest
-import streamlit as st
 
 from crashcalc import case as cs
 from tests.app.helpers import (diagram_keys, diagram_selector, errors, load_example, number, run, start, warnings,
                                 widget)
 from tests.article import TABLE1
 from tests.helpers import EXAMPLES, matches_printed
-from workbench import sheets, tables
+from workbench import diagrams, sheets, tables
 from workbench.plots import helper
 from workbench.text import plain
 
@@ -174,36 +173,44 @@ def test_a_colm_change_draws_the_pim_panel_in_the_helper_the_same_as_here(drawn)
     h = helper.shared()
     assert h.start() and h.wait_ready(60), h.stopped_because
     at = _colm_edit_on_compare(0.5173)                        # a case no other test draws
-    before = len(drawn)
+    mark = len(drawn.here), len(drawn.helper)
     run(at)
-    assert drawn[before:] == ["helper:compare_panel", "compare_panel"]
+    assert drawn.helper[mark[1]:] == ["compare_panel"] and drawn.here[mark[0]:] == ["compare_panel"]
     assert len(at.image) == 2 and not errors(at)
     with_helper = [i.value[0] for i in at.image]
-    st.cache_data.clear()
+    diagrams._PNGS.clear()
     h.stop("the test draws without it")
     try:
         at = _colm_edit_on_compare(0.5173)
-        before = len(drawn)
+        mark = len(drawn.here), len(drawn.helper)
         run(at)
-        assert drawn[before:] == ["compare_panel", "compare_panel"]       # no helper: both drawn here
+        assert drawn.here[mark[0]:] == ["compare_panel"] * 2 and drawn.helper[mark[1]:] == []   # both drawn here
         assert [i.value[0] for i in at.image] == with_helper and not errors(at)
     finally:
         assert h.start()
 
 
-def test_a_helper_that_fails_its_job_leaves_the_panel_drawn_here(drawn, monkeypatch):
+def test_a_helper_that_stops_during_its_job_leaves_the_panel_drawn_here(drawn, monkeypatch):
     h = helper.shared()
     assert h.start() and h.wait_ready(60), h.stopped_because
+    submit = helper.Helper.submit
 
-    def fails(self, timeout=helper.TIMEOUT):
-        raise helper.HelperUnavailable("the drawing helper stopped (a test)")
+    def submit_then_stop(self, *args, **kwargs):
+        job = submit(self, *args, **kwargs)
+        self.stop("a test stops it")             # the job fails: its panel must be drawn by the page
+        return job
 
-    monkeypatch.setattr(helper.Job, "png", fails)
     at = _colm_edit_on_compare(0.5191)
-    before = len(drawn)
-    run(at)
-    assert drawn[before:] == ["helper:compare_panel", "compare_panel", "compare_panel"]
-    assert len(at.image) == 2 and not errors(at)
+    assert h.wait_ready(60)                  # free again after the COLM page's diagram
+    monkeypatch.setattr(helper.Helper, "submit", submit_then_stop)
+    try:
+        mark = len(drawn.here), len(drawn.helper)
+        run(at)
+        assert drawn.helper[mark[1]:] == ["compare_panel"] and drawn.here[mark[0]:] == ["compare_panel"] * 2
+        assert len(at.image) == 2 and not errors(at)
+    finally:
+        monkeypatch.undo()
+        assert h.start()
 
 
 def test_different_crush_angles_are_explained():
