@@ -174,15 +174,19 @@ def _panels(kind: str, sources_json: str, results: list, dims: tuple, names: tup
             for res, what in zip(results, ("impulse_colm", "impulse_pim"))]
 
 
-def _ask_helper(panel: Panel) -> bool:
-    """Have the drawing helper (:mod:`workbench.plots.helper`) draw ``panel`` into :data:`_PNGS`, unless it is
-    kept already; whether the helper took it (when it is busy, off or not ready the page draws it)."""
-    if panel.kept:
-        return False
+def _hand_over(panels: list[Panel], others: int) -> None:
+    """Have the drawing helper (:mod:`workbench.plots.helper`) draw the last of ``panels`` that is not kept,
+    into :data:`_PNGS`, if at least ``others`` more are left for this thread to draw meanwhile (0: the page
+    has other work to do first, :func:`prefetch`). When the helper is busy, off or not ready, the page
+    draws it (:func:`_screen_png`)."""
+    new = [p for p in panels if not p.kept]
+    if len(new) <= others:
+        return
+    panel = new[-1]
     job = helper.shared().submit(panel.kind, panel.results, panel.dims, panel.names, panel.system, plots.SCREEN_DPI,
                                  legend=False, view=panel.view, scale=panel.scale)
     if job is None:
-        return False
+        return
     with _DRAWING_LOCK:
         _DRAWING[panel.ident] = job
 
@@ -193,7 +197,6 @@ def _ask_helper(panel: Panel) -> bool:
             _DRAWING.pop(panel.ident, None)
 
     job.when_done(done)
-    return True
 
 
 def _screen_png(panel: Panel) -> tuple[bytes, list]:
@@ -219,9 +222,7 @@ def _screen_png(panel: Panel) -> tuple[bytes, list]:
 def _draw(panels: list[Panel]) -> list[tuple[bytes, list]]:
     """Every panel's image; when more than one must be drawn (the Compare page's two after a COLM edit), the
     last one by the helper while this thread draws the others."""
-    new = [p for p in panels if not p.kept]
-    if len(new) > 1:
-        _ask_helper(new[-1])
+    _hand_over(panels, others=1)
     return [_screen_png(p) for p in panels]
 
 
@@ -284,10 +285,7 @@ def prefetch(page: str, case: dict, sources: dict[str, list[tuple[dict, str | No
         system, dims, names, jsons = _plan(page, case, sources)
         choice = _current_choice(page, DIAGRAMS[page])
         kind = DIAGRAMS[page][choice][1]
-        panels = [p for p in _panels(kind, jsons[choice], _results_of(jsons[choice], _solved), dims, names, system)
-                  if not p.kept]
-        if panels:
-            _ask_helper(panels[-1])      # of two, the last: the page draws the first itself
+        _hand_over(_panels(kind, jsons[choice], _results_of(jsons[choice], _solved), dims, names, system), others=0)
     except Exception as exc:  # noqa: BLE001 -- an optimisation; diagrams() reports any problem
         logging.getLogger(__name__).debug("no prefetch of the %s diagram: %r", page, exc)
 

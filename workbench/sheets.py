@@ -339,8 +339,6 @@ def dims_of(case: dict) -> tuple:
     return tuple((float(v.get("length") or default[0]), float(v.get("width") or default[1])) for v in vehicles)
 
 
-
-
 # ------------------------------------------------------------------ COLM sheet --
 
 YESNO = Words()

@@ -29,8 +29,8 @@ One module per diagram family, and three private ones they share:
 - :mod:`.analysis`: the analysis pages' :func:`histogram_figure` (Monte Carlo), :func:`curves_figure` and
   :func:`heatmap_figure` (what-if sweeps);
 - :mod:`.export`: :func:`png_bytes`, :func:`legend_key`, :func:`drawn_key`, :func:`close`;
-- :mod:`.helper`: a second process that draws a diagram while the caller draws another (the Compare page's
-  two new panels after a COLM edit), the same PNG as :func:`figure_png`;
+- :mod:`.helper`: a second process that draws a diagram while the caller does other work (a page its inputs
+  and tables, or the Compare page its other new panel), the same PNG as :func:`figure_png`;
 - ``_figure`` (new figures, the axes helper every diagram draws through, the layout),
   ``_draw`` (colours, arrows, labels, vehicles) and ``_checks`` (the arguments).
 

@@ -113,7 +113,7 @@ class Helper:
     # -- life ------------------------------------------------------------------------------------------------
     def start(self) -> bool:
         """Start the helper if it is not running (and may run); True if it runs. Returns at once: the helper
-        imports matplotlib and draws one diagram (about 1-2 s) before it takes work."""
+        imports matplotlib and draws the default example's Compare panels (about 1 s) before it takes work."""
         with self._lock:
             if self._proc is not None and self._proc.poll() is None:
                 return True
