@@ -179,15 +179,15 @@ def test_a_colm_change_draws_the_pim_panel_in_the_helper_the_same_as_here(drawn)
     assert len(at.image) == 2 and not errors(at)
     with_helper = [i.value[0] for i in at.image]
     diagrams._PNGS.clear()
-    h.stop("the test draws without it")
-    try:
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv(helper.SWITCH, "0")           # not restarted by the next request either
+        h.stop("the test draws without it")
         at = _colm_edit_on_compare(0.5173)
         mark = len(drawn.here), len(drawn.helper)
         run(at)
         assert drawn.here[mark[0]:] == ["compare_panel"] * 2 and drawn.helper[mark[1]:] == []   # both drawn here
         assert [i.value[0] for i in at.image] == with_helper and not errors(at)
-    finally:
-        assert h.start()
+    assert h.start()
 
 
 def test_a_helper_that_stops_during_its_job_leaves_the_panel_drawn_here(drawn, monkeypatch):
