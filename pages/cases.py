@@ -2,7 +2,7 @@
 
 import streamlit as st
 
-from workbench import layout, navigation, session
+from workbench import events, layout, navigation, session
 from workbench.text import plain
 from workbench.widgets import Form
 from workbench.workspace import SHEET_TITLES
@@ -13,12 +13,16 @@ layout.header("Cases", "The session's library of named cases. Each sheet shows o
 ws = session.workspace()
 
 
-def _show(entry_id: str, sheet: str) -> None:
+@events.handler
+def show_on_sheet(entry_id: str, sheet: str) -> None:
+    """Show a case on its sheet"""
     session.workspace().select(sheet, entry_id)
     navigation.go(sheet)
 
 
-def _do(action: str, entry_id: str) -> None:
+@events.handler
+def library_action(action: str, entry_id: str) -> None:
+    """Change the library"""
     w = session.workspace()
     try:
         if action == "duplicate":
@@ -43,15 +47,16 @@ for k, entry in enumerate(ws.entries):
         state = ("⚠ " + f"{len(form.solution.problems)} input problem{'s' if len(form.solution.problems) > 1 else ''}"
                  if form.solution.problems else "✓ valid") + (" · edited" if entry.edited else "")
         cols[2].caption(state + (f" · shown on the {SHEET_TITLES[shown[0]]} sheet" if shown else ""))
-        cols[3].button("↑", key=f"up:{entry.id}", on_click=_do, args=("up", entry.id), disabled=k == 0,
+        cols[3].button("↑", key=f"up:{entry.id}", **events.on_click(library_action, "up", entry.id), disabled=k == 0,
                        help="Move up")
-        cols[4].button("↓", key=f"down:{entry.id}", on_click=_do, args=("down", entry.id),
+        cols[4].button("↓", key=f"down:{entry.id}", **events.on_click(library_action, "down", entry.id),
                        disabled=k == len(ws.entries) - 1, help="Move down")
         if entry.method in SHEET_TITLES:
-            cols[5].button("Show", key=f"show:{entry.id}", on_click=_show, args=(entry.id, entry.method),
+            cols[5].button("Show", key=f"show:{entry.id}", **events.on_click(show_on_sheet, entry.id, entry.method),
                            width="stretch", help=f"Show it on the {SHEET_TITLES[entry.method]} sheet")
-        cols[6].button("Duplicate", key=f"dup:{entry.id}", on_click=_do, args=("duplicate", entry.id),
+        cols[6].button("Duplicate", key=f"dup:{entry.id}", **events.on_click(library_action, "duplicate", entry.id),
                        width="stretch")
-        cols[7].button("Delete", key=f"del:{entry.id}", on_click=_do, args=("delete", entry.id), width="stretch",
+        cols[7].button("Delete", key=f"del:{entry.id}", **events.on_click(library_action, "delete", entry.id),
+                       width="stretch",
                        disabled=entry.method in SHEET_TITLES and len(ws.cases_of(entry.method)) == 1,
                        help="A sheet keeps at least one case.")

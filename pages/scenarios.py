@@ -17,8 +17,9 @@ entries = ws.cases_of(sheet)
 ids = [e.id for e in entries]
 key = f"scenario_cases:{sheet}"
 ss[key] = [k for k in ss.get(key, ids[:4]) if k in ids] or ids[:4]
+names = {e.id: e.name for e in entries}      # a choice sent back by a name no case has now is dropped above
 chosen = st.multiselect("Scenarios (the first is the reference)", ids, key=key, max_selections=6,
-                        format_func=lambda k: ws.entry(k).name, on_change=navigation.note_commit,
+                        format_func=lambda k: names.get(k, str(k)), on_change=navigation.note_commit,
                         args=("scenarios",))
 if len(chosen) < 2:
     st.info(f"Choose two or more {SHEET_TITLES[sheet]} cases. The library has {len(ids)}: the sidebar's Duplicate "

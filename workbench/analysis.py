@@ -22,7 +22,7 @@ from crashcalc import case as cs
 from crashcalc.case.blocks import PER_VEHICLE_KINDS, kind_path
 from crashcalc.case.model import TOP_FIELDS, VEHICLE_FIELDS
 
-from . import examples, navigation, session, sheet_choice, sheets
+from . import events, examples, navigation, session, sheet_choice, sheets
 from .sheets import Fmt
 from .text import plain
 from .workspace import SHEET_TITLES, canonical_json
@@ -345,12 +345,14 @@ def remove_button(form, block: str, what: str, container=None) -> None:
     """A button that takes the ``block`` out of the form's case (undoable: the sidebar's Undo)."""
     if not isinstance(form.entry.draft.get(block), dict):
         return
-    (container or st).button(f"Remove the {what} from the case", key=f"remove:{block}", on_click=_remove,
-                             args=(form.entry.id, form.sheet, block, what, form.page),
+    (container or st).button(f"Remove the {what} from the case", key=f"remove:{block}",
+                             **events.on_click(remove_block, form.entry.id, form.sheet, block, what, form.page),
                              help="The sidebar's Undo puts it back.")
 
 
-def _remove(entry_id: str, sheet: str, block: str, what: str, page: str) -> None:
+@events.handler
+def remove_block(entry_id: str, sheet: str, block: str, what: str, page: str) -> None:
+    """Remove an analysis block from the case"""
     navigation.note_commit(page)
     ws = session.workspace()
     entry = ws.entry(entry_id)
@@ -416,12 +418,14 @@ def preset_buttons(page: str) -> None:
     st.markdown("**Start from the article's examples**")
     cols = st.columns(len(presets))
     for col, preset in zip(cols, presets):
-        col.button(preset.name, key=f"preset:{page}:{preset.name}", on_click=_add_preset, args=(preset, page),
+        col.button(preset.name, key=f"preset:{page}:{preset.name}", **events.on_click(add_preset, preset, page),
                    width="stretch", help=f"{preset.note}. Adds the case to the library and shows it on the "
                                          f"{SHEET_TITLES[preset.sheet]} sheet.")
 
 
-def _add_preset(preset: Preset, page: str) -> None:
+@events.handler
+def add_preset(preset: Preset, page: str) -> None:
+    """Start from one of the article's examples"""
     navigation.note_commit(page)
     ws = session.workspace()
     case = preset.case()

@@ -12,7 +12,7 @@ from crashcalc import case as cs
 from crashcalc.case.model import FIXED_HAS_NO
 from crashcalc.checks import PARALLEL_LIMIT_DEG
 
-from . import navigation, session, tables
+from . import events, navigation, session, tables
 from .text import plain
 from .widgets import Form, grid, spec_for, unit_text
 
@@ -138,6 +138,7 @@ def entry_mode(page: str) -> str:
     return ss.get(_MODE, "form")
 
 
+@events.safe
 def _keep_mode(key: str, page: str) -> None:
     navigation.note_commit(page)
     st.session_state[_MODE] = st.session_state[key]

@@ -1,17 +1,21 @@
-"""The session's cases in the page address: ``?units=US&colm=...&pim=...`` (no Streamlit here).
+"""The session's cases in the page address: ``?units=US&colm=...&pim=...[&forms=...]`` (no Streamlit here).
 
-Each case is base64url of zlib-compressed compact JSON. One limit,
-:data:`MAX_LINK_CHARS`, holds for the link writer and the link reader; a case
-too large for it is left out of the link (the page says so and offers the file).
-What a link holds is decoded with the same bounds as a case file (at most
-:data:`crashcalc.case.MAX_CASE_BYTES` once inflated) and validated by
-:func:`crashcalc.case.check_sheet`.
+The address holds what the sheets show, valid or not: each sheet's draft exactly as its form holds it
+(values out of range, fields still empty, half-filled analysis blocks), so a reload, a crash or a shared
+link restores the screen; ``forms`` holds the input forms chosen that the draft's fields do not tell (a
+blank case shown by mass, a travel to rest to be given by distance and direction). Each part is base64url
+of zlib-compressed compact JSON. One limit, :data:`MAX_LINK_CHARS`, holds for the link writer and the
+link reader; a case too large for it is left out of the link (the sidebar says so beside the copy
+button and offers the file). What a link holds is decoded with the same bounds as a case file (at most
+:data:`crashcalc.case.MAX_CASE_BYTES` once inflated); a draft is taken as it is when its shape is one a
+form can show (:func:`draft_shape_problem`), a valid case with its forms made uniform as a file's are.
 """
 
 from __future__ import annotations
 
 import base64
 import binascii
+import json
 import zlib
 from collections.abc import Mapping
 
@@ -51,17 +55,58 @@ def decode_case(text: str) -> dict:
     return cs.parse(data)
 
 
+#: Top-level parts of a draft that hold objects (a form shows them as blocks of fields or grids).
+_BLOCKS = ("reconstruct", "uncertainty", "ranges")
+
+
+def draft_shape_problem(draft, sheet: str) -> str | None:
+    """Why ``draft`` is not something the ``sheet`` form can show (None when it is): it must be an object
+    of that sheet's method whose vehicles, when given, are a list of two objects; any value may be out of
+    range or of the wrong type (the form marks it), the shape may not.
+
+    >>> draft_shape_problem({"method": "pim", "vehicles": [{"mass": "heavy"}, {}]}, "pim") is None
+    True
+    >>> draft_shape_problem({"method": "pim", "vehicles": {"0": {}}}, "pim")
+    'vehicles: must be a list of two objects (the two vehicles)'
+    """
+    if not isinstance(draft, dict):
+        return "must be a case object"
+    method = draft.get("method")
+    if method != sheet:
+        return f'method: the {sheet} sheet needs method "{sheet}"; got {json.dumps(method)[:40]}'
+    vehicles = draft.get("vehicles")
+    if vehicles is not None and not (isinstance(vehicles, list) and len(vehicles) == 2
+                                     and all(isinstance(v, dict) for v in vehicles)):
+        return "vehicles: must be a list of two objects (the two vehicles)"
+    for block in _BLOCKS:
+        if block in draft and not isinstance(draft[block], (dict, list)):
+            return f"{block}: must be an object"
+    return None
+
+
 def cases_from_query(params: Mapping[str, str]) -> tuple[dict[str, dict], str | None, list[str]]:
-    """The sheet cases a link holds, its units and what could not be read (one message per part)."""
+    """The sheet drafts a link holds, its units and what could not be read (one message per part).
+
+    A valid case has its vehicles' input forms made uniform (as an opened file's are); a draft with
+    problems is taken exactly as it was written, for its form to show them."""
     out, errors = {}, []
     for sheet in SHEETS:
         text = params.get(sheet)
         if text is None:
             continue
         try:
-            out[sheet] = cs.normalize_forms(cs.check_sheet(decode_case(text), sheet))
+            draft = decode_case(text)
         except ValueError as exc:
             errors.append(f"{sheet}: {exc}")
+            continue
+        problem = draft_shape_problem(draft, sheet)
+        if problem is not None:
+            errors.append(f"{sheet}: {problem}")
+            continue
+        try:
+            out[sheet] = cs.normalize_forms(cs.check_sheet(draft, sheet))
+        except (ValueError, TypeError, KeyError, AttributeError):
+            out[sheet] = draft                   # a draft with problems: as it was on the screen
     units = params.get("units")
     if units is not None and units not in cs.UNIT_SYSTEMS:
         errors.append(f"units: must be US or SI; got {units[:20]!r}")
@@ -69,8 +114,30 @@ def cases_from_query(params: Mapping[str, str]) -> tuple[dict[str, dict], str | 
     return out, units, errors
 
 
-def query_params_for(cases: Mapping[str, dict], units: str) -> tuple[dict[str, str], list[str]]:
-    """The query parameters of a link to these sheet cases, and the sheets left out as too large."""
+def forms_from_query(params: Mapping[str, str]) -> dict[str, dict[str, str]]:
+    """The input forms a link holds (``forms``), per sheet; what is not a known kind and form is left out
+    (a hand-edited link cannot choose a form that does not exist)."""
+    from .workspace import FORMS
+
+    text = params.get("forms")
+    if not text:
+        return {}
+    try:
+        data = decode_case(text)
+    except ValueError:
+        return {}
+    out = {}
+    for sheet in SHEETS:
+        chosen = data.get(sheet) if isinstance(data, dict) else None
+        if isinstance(chosen, dict):
+            out[sheet] = {k: v for k, v in chosen.items() if k in FORMS and v in FORMS[k][2]}
+    return out
+
+
+def query_params_for(cases: Mapping[str, dict], units: str, forms: Mapping[str, dict] | None = None
+                     ) -> tuple[dict[str, str], list[str]]:
+    """The query parameters of a link to these sheet drafts (and the input forms their fields do not
+    tell, ``forms``), and the sheets left out as too large."""
     params, too_large = {"units": units}, []
     for sheet in SHEETS:
         if sheet in cases:
@@ -79,4 +146,7 @@ def query_params_for(cases: Mapping[str, dict], units: str) -> tuple[dict[str, s
                 too_large.append(sheet)
             else:
                 params[sheet] = text
+    chosen = {s: f for s, f in (forms or {}).items() if f and s in params}
+    if chosen:
+        params["forms"] = encode_case(chosen)
     return params, too_large

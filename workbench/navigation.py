@@ -41,6 +41,7 @@ from dataclasses import dataclass
 
 import streamlit as st
 
+from . import events
 from .sheet_choice import AnalysisPage
 
 _ROUTED = "_nav_routed"         # set while app.py runs this run (see routed())
@@ -110,6 +111,7 @@ def menu() -> None:
                          required=True, on_change=_go, label_visibility="collapsed", width="stretch")
 
 
+@events.safe
 def _go() -> None:
     st.session_state[_GOTO] = st.session_state[MENU]
 
@@ -135,6 +137,7 @@ def current() -> PageSpec:
     return BY_PATH.get(st.session_state.get(_LAST), PAGES[0])
 
 
+@events.safe
 def note_commit(url_path: str) -> None:
     """Called by every input's callback: this run carries a value committed on page ``url_path``."""
     st.session_state[_COMMIT] = url_path

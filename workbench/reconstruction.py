@@ -21,7 +21,7 @@ from crashcalc.case.schema import fields_of
 from crashcalc.checks import CollisionError
 from crashcalc.reconstruct import Reconstruction, reconstruct
 
-from . import analysis, navigation, session, sheets, tables
+from . import analysis, events, navigation, session, sheets, tables
 from .sheets import F0, Row, Table, Fmt
 from .text import plain
 from .widgets import Column, Form, number_at, records
@@ -198,7 +198,7 @@ def results(form: Form) -> None:
     method, system = form.sheet, form.system
     st.subheader("Solution")
     st.button("Apply the solved values to the case", type="primary", key="reconstruct_apply",
-              on_click=_apply, args=(form.entry.id, form.sheet, canonical_json(draft), form.page),
+              **events.on_click(apply_solution, form.entry.id, form.sheet, canonical_json(draft), form.page),
               help="Writes the solved unknowns into the case (the sheets then show the solution); the sidebar's "
                    "Undo restores the case as it was.")
     session.show_flash("reconstruct")
@@ -215,7 +215,9 @@ def results(form: Form) -> None:
         tables.downloads(rec.case, table_list + sheet_tables, at_solution.result.warnings, page="reconstruct")
 
 
-def _apply(entry_id: str, sheet: str, text: str, page: str) -> None:
+@events.handler
+def apply_solution(entry_id: str, sheet: str, text: str, page: str) -> None:
+    """Apply the solved values to the case"""
     navigation.note_commit(page)
     ws = session.workspace()
     entry = ws.entry(entry_id)

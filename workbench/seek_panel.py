@@ -13,7 +13,7 @@ from crashcalc import case as cs
 from crashcalc.seek import NoSolution, seek
 from crashcalc.units import DISPLAY_SUFFIX, label
 
-from . import navigation, session
+from . import events, navigation, session
 from .text import plain
 from .widgets import Form
 
@@ -62,12 +62,14 @@ def panel(form: Form, vary: dict[str, str], targets: dict[str, str], default_var
                        on_change=navigation.note_commit, args=(page,))
         c[2].number_input("equals", key="seek_value", format="%.4f", step=0.01,
                           on_change=navigation.note_commit, args=(page,))
-        c[3].button("Solve", on_click=_on_seek, args=(form.entry.id, vary, targets, page),
+        c[3].button("Solve", **events.on_click(goal_seek, form.entry.id, vary, targets, page),
                     type="primary", width="stretch", key="seek_solve")
         session.show_flash("seek")
 
 
-def _on_seek(entry_id: str, vary: dict[str, str], targets: dict[str, str], page: str) -> None:
+@events.handler
+def goal_seek(entry_id: str, vary: dict[str, str], targets: dict[str, str], page: str) -> None:
+    """Run the goal seek"""
     navigation.note_commit(page)
     ss = st.session_state
     ws = session.workspace()

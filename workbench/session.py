@@ -37,14 +37,25 @@ def init() -> None:
         return
     ss[_FLASH] = []
     defaults = examples.load_example(examples.DEFAULT_EXAMPLE)
-    params = {k: st.query_params.get(k) for k in ("units", *defaults) if k in st.query_params}
+    params = {k: st.query_params.get(k) for k in ("units", "forms", *defaults) if k in st.query_params}
     cases, units, errors = link.cases_from_query(params) if params else ({}, None, [])
     if errors:
         flash("error", "The link's cases could not all be read, so the default example is shown for: "
-              + "; ".join(errors) + f". Default: {examples.DEFAULT_EXAMPLE}.")
+              + plain("; ".join(errors)) + f". Default: {examples.DEFAULT_EXAMPLE}.")
     first = next(iter(cases.values()), None)
     units = units or (first.get("units") if first else None) or defaults["colm"].get("units")
-    ss[KEY] = Workspace.from_sheets({**defaults, **cases}, units)
+    ws = Workspace.from_sheets({**defaults, **cases}, units)
+    for sheet, forms in link.forms_from_query(params).items():
+        if sheet in cases:
+            ws.entry(sheet).forms.update(forms)
+    ss[KEY] = ws
+    marked = [sheet for sheet in cases if solve(ws.draft(sheet)).problems]
+    if marked:
+        from .workspace import SHEET_TITLES
+
+        flash("warning", "The link holds " + " and ".join(f"a {SHEET_TITLES[s]} case" for s in marked)
+              + " with input problems, as it was on the screen when the link was made: they are marked at "
+                "their fields.")
 
 
 def workspace() -> Workspace:
@@ -61,11 +72,14 @@ def flash(kind: str, text: str, scope: str | None = None) -> None:
 
 
 def show_flash(scope: str | None = None) -> None:
-    """Show (once) the messages for ``scope`` (and, with ``scope`` None, the global ones)."""
+    """Show (once) the messages for ``scope`` (and, with ``scope`` None, the global ones), in a container of
+    their own: whether there are messages or not, what follows keeps its place on the page (a field being
+    typed into must never move, see :mod:`workbench.widgets`)."""
+    slot = st.container()
     keep = []
     for msg in st.session_state.get(_FLASH, []):
         if msg["scope"] == scope:
-            getattr(st, msg["kind"])(msg["text"])
+            getattr(slot, msg["kind"])(msg["text"])
         else:
             keep.append(msg)
     st.session_state[_FLASH] = keep
@@ -115,7 +129,12 @@ def _solve_json(text: str) -> Solution:
     if not checked.ok:
         if any(e.field.split(".")[0] not in BLOCKS for e in checked.errors) or not isinstance(raw, dict):
             return Solution(checked)
-        prepared = cs.check({k: v for k, v in raw.items() if k not in BLOCKS}).prepared   # the sheet alone
+        alone = cs.check({k: v for k, v in raw.items() if k not in BLOCKS})        # the sheet alone
+        if not alone.ok:            # the block's problems hid the sheet's own: every problem is the case's
+            seen = {(e.field, e.message) for e in checked.errors}
+            return Solution(cs.Checked(None, None, checked.errors + tuple(
+                e for e in alone.errors if (e.field, e.message) not in seen)))
+        prepared = alone.prepared
     try:
         return Solution(checked, cs.run(prepared))
     except (CollisionError, ValueError) as exc:

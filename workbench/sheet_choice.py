@@ -8,7 +8,7 @@ sheet), so the pages' entries in :data:`workbench.navigation.PAGES` are
 read when the sidebar asks for it. The choice is one for the three pages: a case
 reconstructed on one page is the case whose uncertainty the next page samples.
 
-This module imports no other workbench module at import time, because
+This module imports no other workbench module at import time but :mod:`workbench.events`, because
 :mod:`workbench.navigation` imports it to declare its pages.
 """
 
@@ -17,6 +17,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import streamlit as st
+
+from . import events
 
 #: The sheets an analysis page can work on, the titles of the choice and the sheet used until one is chosen.
 SHEETS = {"pim": "PIM sheet's case", "colm": "COLM sheet's case"}
@@ -57,6 +59,7 @@ def choice(page: str) -> str:
     return chosen()
 
 
+@events.safe
 def _keep(key: str, page: str) -> None:
     from . import navigation
 

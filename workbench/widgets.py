@@ -7,6 +7,13 @@ when its key is new, and writing its value back through its own callback
 widget is ever seeded from a default or a minimum. A replaced draft has a new
 revision, so its widgets are new and seeded afresh.
 
+No callback here changes the draft: each records the value typed (:func:`workbench.events.edit`, with
+the revision it was typed on) and :func:`workbench.events.apply` applies a rerun's values, in order,
+before its actions. Every field is drawn with its problems (and a value that could not be applied) in a
+container of its own right under it, so the page's element tree has the same shape whatever the problems
+are: a field the browser is still typing into never moves (Streamlit re-mounts an element that moves, and a
+value typed into it but not yet sent is lost).
+
 Numbers are entered without widget bounds: the case layer's validation is the
 only judge, and every problem is shown beside its field (:meth:`Form.problem`)
 while the results give way to the list of problems, so results on screen always
@@ -30,7 +37,7 @@ from crashcalc import frames
 from crashcalc.case.schema import fields_of
 from crashcalc.units import label as unit_label
 
-from . import navigation, session
+from . import events, navigation, session
 from .text import plain
 from .workspace import converted, derive_forms
 
@@ -196,7 +203,7 @@ class Form:
                            format=number_format(current, spec.kind), placeholder=placeholder,
                            on_change=_commit, args=(self.entry.id, self.entry.revision, path, key, self.page,
                                                     self.sae))
-        self.problem(path, where)
+        self.problem(path, where, kind=spec.kind)
 
     def text(self, path: str, label: str, *, container=None, area: bool = False):
         """A text field (a name, the notes) bound to ``path``; emptying it removes the field."""
@@ -207,7 +214,7 @@ class Form:
         where = container if container is not None else st
         widget = where.text_area if area else where.text_input
         widget(label, key=key, on_change=_commit, args=(self.entry.id, self.entry.revision, path, key, self.page))
-        self.problem(path, where)
+        self.problem(path, where, kind="text")
 
     def choice(self, kind: str, label: str, options: dict[str, str], help: str | None = None, container=None):
         """A choice of input form (weight or mass, x-y or polar, ...): switching converts the draft."""
@@ -234,7 +241,7 @@ class Form:
         where = container if container is not None else st
         where.text_input(f"{label} [{unit}]" if unit else label, key=key, help=help, placeholder="e.g. 10, 14, 16, 16",
                          on_change=_commit_numbers, args=(self.entry.id, self.entry.revision, path, key, self.page))
-        self.problem(path, where)
+        self.problem(path, where, kind="numbers")
 
     def select(self, path: str, label: str, options: dict[str, str], *, container=None):
         """A choice of value (a crushed face) bound to ``path``; empty (the declared default applies) until chosen."""
@@ -248,7 +255,7 @@ class Form:
         placeholder = f"{options.get(spec.default, spec.default)} if empty" if spec.default is not None else None
         where.selectbox(label, tuple(options), format_func=options.get, key=key, index=None, placeholder=placeholder,
                         on_change=_commit, args=(self.entry.id, self.entry.revision, path, key, self.page))
-        self.problem(path, where)
+        self.problem(path, where, kind="text")
 
     # ------------------------------------------------------------------ problems --
 
@@ -257,56 +264,89 @@ class Form:
         return [e for e in self.solution.problems
                 if e.field == path or path.startswith(e.field + ".") or e.field.startswith(path + ".")]
 
-    def problem(self, path: str, where=st) -> None:
-        """The field's problems, in red beside it (each shown once per page)."""
+    def problem(self, path: str, where=st, kind: str | None = None) -> None:
+        """The field's problems, in red beside it (each shown once per page), and a value typed into it that
+        could not be applied (with its reason and a button that applies it), all in one container: the
+        field's slot keeps its place on the page whether there is anything to say or not."""
+        slot = where.container()
         for err in self.problems_at(path):
             if err.field in self.shown and err.field != path:
                 continue
             self.shown.add(err.field)
-            where.caption(f":red[{plain(field_message(err))}]")
+            slot.caption(f":red[{plain(field_message(err))}]")
+        kept = self.ws.unapplied.get((self.entry.id, path))
+        if kept is not None:
+            unapplied_note(slot, kept, kind or spec_for(path).kind, self.page)
 
     def unshown(self) -> list[cs.InputError]:
         """The problems not shown beside any field of this page (fields of another form or method)."""
         return [e for e in self.solution.problems if e.field not in self.shown]
 
 
+# ------------------------------------------------------------------ values kept aside --
+
+def typed_text(value, kind: str, units: str) -> str:
+    """A value kept aside as the note shows it: the number (or text) with its unit in the units typed."""
+    if isinstance(value, float):
+        unit = unit_text(kind, units) if kind not in ("text", "numbers") else ""
+        return f"{value:.12g}" + (f" {unit}" if unit else "")
+    if isinstance(value, list):
+        return numbers_text(value) if all(cs.is_number(v) or isinstance(v, str) for v in value) else \
+            f"{len(value)} rows"
+    return "empty" if value is None else str(value)
+
+
+def unapplied_note(where, kept, kind: str, page: str) -> None:
+    """What was typed into a field and could not be applied: the value, why, and Apply / Dismiss."""
+    text = typed_text(kept.value, kind, kept.units)
+    where.caption(f":orange[You typed **{plain(text)}** here; it was not applied because {plain(kept.reason)}.]")
+    a, b = where.columns(2)
+    a.button(f"Apply {text}"[:60], key=f"unapplied:apply:{kept.entry_id}:{kept.path}", width="stretch",
+             **events.on_click(apply_kept, kept.entry_id, kept.path, page))
+    b.button("Dismiss", key=f"unapplied:dismiss:{kept.entry_id}:{kept.path}", width="stretch",
+             **events.on_click(dismiss_kept, kept.entry_id, kept.path, page))
+
+
+@events.handler
+def apply_kept(entry_id: str, path: str, page: str) -> None:
+    """Apply a typed value that was kept aside"""
+    navigation.note_commit(page)
+    session.workspace().apply_kept(entry_id, path)
+
+
+@events.handler
+def dismiss_kept(entry_id: str, path: str, page: str) -> None:
+    """Forget a typed value that was kept aside"""
+    navigation.note_commit(page)
+    session.workspace().dismiss(entry_id, path)
+
+
 # ------------------------------------------------------------------ callbacks --
-
-def _stale(entry_id: str, revision: int) -> bool:
-    entry = session.workspace().entry(entry_id)
-    if entry.revision == revision:
-        return False
-    session.flash("warning", "An edit arrived after its case had been replaced (a new example, file or unit "
-                             "system), so it was not applied: check the field and type it again.")
-    return True
-
+#
+# Each records the value typed and the revision it was typed on (workbench.events.edit); the run applies
+# them, in order, before its actions. A callback may run without the user changing its widget: when a page
+# is left with a value still being committed, Streamlit no longer knows the old page's widget values and
+# calls every callback of that page with the value the widget shows. So a value equal to the draft's
+# changes nothing (Workspace.apply_typed compares).
 
 def _current(entry_id: str, path: str):
     try:
         return cs.get_path(session.workspace().entry(entry_id).draft, path)
-    except KeyError:
+    except (KeyError, IndexError, TypeError):
         return None
 
 
+@events.safe
 def _commit(entry_id: str, revision: int, path: str, key: str, page: str, sae: bool = False) -> None:
-    """The one writer of a field: the widget's value into the draft (None or "" removes the field); a field
-    shown in SAE axes (``sae``) is written back in crashcalc's (:func:`sae_value`).
-
-    A widget's callback may run without the user changing it: when a page is left with a value still
-    being committed, Streamlit no longer knows the old page's widget values and calls every callback of
-    that page with the value the widget shows. So a value equal to the draft's changes nothing.
-    """
+    """A field's value typed (None or "" removes the field); a field shown in SAE axes (``sae``) is written
+    back in crashcalc's (:func:`sae_value`)."""
     navigation.note_commit(page)
     value = st.session_state.get(key)
     if isinstance(value, str):
         value = value if value.strip() else None
     if sae:
         value = sae_value(path, value)
-    if value == _current(entry_id, path):
-        return
-    if _stale(entry_id, revision):
-        return
-    session.workspace().set_value(entry_id, path, value)
+    events.edit(entry_id, revision, path, value, key)
 
 
 def numbers_text(value) -> str:
@@ -337,15 +377,11 @@ def parse_numbers(text):
     return out
 
 
+@events.safe
 def _commit_numbers(entry_id: str, revision: int, path: str, key: str, page: str) -> None:
-    """The one writer of a list of numbers (see :meth:`Form.numbers`), idempotent as :func:`_commit`."""
+    """A list of numbers typed (see :meth:`Form.numbers`), recorded as :func:`_commit` records a value."""
     navigation.note_commit(page)
-    value = parse_numbers(st.session_state.get(key))
-    if value == _current(entry_id, path):
-        return
-    if _stale(entry_id, revision):
-        return
-    session.workspace().set_value(entry_id, path, value)
+    events.edit(entry_id, revision, path, parse_numbers(st.session_state.get(key)), key)
 
 
 def switched(draft: dict, kind: str, form: str, solution: session.Solution | None = None, forms=None) -> dict:
@@ -363,20 +399,26 @@ def _solved(solution):
     return res["pim"] if isinstance(res, dict) else res
 
 
+@events.safe
 def _switch_form(entry_id: str, revision: int, kind: str, key: str, page: str) -> None:
     navigation.note_commit(page)
+    events.action(switch_form, entry_id, revision, kind, st.session_state.get(key))
+
+
+@events.handler
+def switch_form(entry_id: str, revision: int, kind: str, form: str) -> None:
+    """Switch an input form"""
     ws = session.workspace()
     entry = ws.entry(entry_id)
-    form = st.session_state[key]
-    if form == entry.forms.get(kind):          # called with the form it shows (see _commit): nothing to do
+    if form is None or form == entry.forms.get(kind):     # called with the form it shows: nothing to do
         return
-    if _stale(entry_id, revision):
+    if entry.revision != revision:               # the case was replaced since: the choice is redrawn anew
         return
     try:
         note = ws.switch_form(entry_id, kind, form, _solved(session.solve(entry.draft)))
     except ValueError as exc:
         session.flash("error", f"The input form was not switched: {plain(exc)}.")
-        ws.update(entry_id, entry.draft)          # the choice shows the form the fields are in again
+        ws.update(entry_id, entry.draft, cause=("same",))    # the choice shows the form the fields are in again
         return
     if note:
         session.flash("info", plain(note[0].upper() + note[1:] + "."))
@@ -434,14 +476,16 @@ def grid(form: Form, key_name: str, rows: list[tuple[str, list]], columns: list[
         where.caption(f":red[{plain(text)}]")
 
 
+@events.safe
 def _grid_commit(entry_id: str, revision: int, key: str, paths: list[list], columns: list[str],
                  page: str, sae: bool = False) -> None:
+    """The grid's cells typed, each recorded as a value of its field (a cell with no field is refused,
+    with a word)."""
     navigation.note_commit(page)
     edits = (st.session_state.get(key) or {}).get("edited_rows", {})
-    ws = session.workspace()
     for row, cells in edits.items():
         for col, value in cells.items():
-            if col not in columns:
+            if col not in columns or not str(row).isdigit() or int(row) >= len(paths):
                 continue
             j = columns.index(col)
             row_paths = paths[int(row)]
@@ -454,11 +498,7 @@ def _grid_commit(entry_id: str, revision: int, key: str, paths: list[list], colu
             value = None if value is None or (isinstance(value, float) and math.isnan(value)) else float(value)
             if sae:
                 value = sae_value(path, value)
-            if value == _current(entry_id, path):
-                continue
-            if _stale(entry_id, revision):
-                return
-            ws.set_value(entry_id, path, value)
+            events.edit(entry_id, revision, path, value, key, order=1)
 
 
 # ------------------------------------------------------------------ block fields and list-of-records grids --
@@ -512,6 +552,7 @@ def toggle_at(form: Form, path: str, label: str, default: bool, *, container=Non
     form.problem(path, where)
 
 
+@events.safe
 def _commit_choice(entry_id: str, revision: int, path: str, key: str, default, page: str) -> None:
     """A choice into the draft: the value chosen, or no field when it is the default and none was given."""
     navigation.note_commit(page)
@@ -519,9 +560,7 @@ def _commit_choice(entry_id: str, revision: int, path: str, key: str, default, p
     current = _current(entry_id, path)
     if value == current or (current is None and value == default):
         return
-    if _stale(entry_id, revision):
-        return
-    session.workspace().set_value(entry_id, path, value)
+    events.edit(entry_id, revision, path, value, key)
 
 
 @dataclass(frozen=True)
@@ -621,7 +660,9 @@ def records(form: Form, path: str, columns: list[Column], *, container=None, hei
                                    for c in columns]).encode()).hexdigest()[:10]
     key = form.key(f"records:{path}:{signature}")
     seeded = f"_seed:{key}"
-    if seeded not in st.session_state:
+    if seeded not in st.session_state or key not in st.session_state:
+        # A grid's edits live in its widget, relative to the records it was first drawn with; a widget
+        # Streamlit forgot (its page was left) is drawn anew, from the draft as it is now.
         st.session_state[seeded] = _records_of(form, path)
     base = st.session_state[seeded]
     data = {}
@@ -682,19 +723,16 @@ def applied(base: list[dict], state: dict, columns: list[Column]) -> list[dict]:
     return out
 
 
+@events.safe
 def _records_commit(entry_id: str, revision: int, key: str, path: str, columns: list[Column], page: str) -> None:
+    """The grid's records as they now stand (its seed with every edit the grid holds), recorded as the
+    list's value; an emptied list removes the field (and :meth:`Workspace.apply_typed` an emptied block)."""
     navigation.note_commit(page)
     rows = applied(st.session_state.get(f"_seed:{key}", []), st.session_state.get(key) or {}, columns)
     current = _current(entry_id, path)
     if rows == (current if isinstance(current, list) else []):
         return
-    if _stale(entry_id, revision):
-        return
-    ws = session.workspace()
-    ws.set_value(entry_id, path, rows or None)
-    block = path.rsplit(".", 1)[0] if "." in path else None
-    if block is not None and _current(entry_id, block) == {}:
-        ws.set_value(entry_id, block, None)          # an emptied block: the case has none
+    events.edit(entry_id, revision, path, rows or None, key, order=1)
 
 
 # ------------------------------------------------------------------ travel segments --
@@ -780,6 +818,7 @@ def segment_list(before: list, edits: dict, rows: int) -> list | None:
     return table or None
 
 
+@events.safe
 def _segments_commit(entry_id: str, revision: int, key: str, vehicle: int, rows: int, page: str) -> None:
     """The one writer of a vehicle's travel segments (see :func:`segments`), idempotent as :func:`_commit`."""
     navigation.note_commit(page)
@@ -789,6 +828,4 @@ def _segments_commit(entry_id: str, revision: int, key: str, vehicle: int, rows:
     value = segment_list(before if isinstance(before, list) else [], edits, rows)
     if value == before:
         return
-    if _stale(entry_id, revision):
-        return
-    session.workspace().set_value(entry_id, path, value)
+    events.edit(entry_id, revision, path, value, key, order=1)

@@ -11,6 +11,12 @@ a goal seek, a change of input form) goes through :meth:`Workspace.replace` or
 :meth:`Workspace.update`, which bump the entry's revision so the page knows to
 reseed its widgets; a replacement keeps one level of undo.
 
+Typed values reach a draft through :meth:`Workspace.apply_typed`, which takes each against the revision
+it was typed on (:mod:`workbench.events` applies a rerun's values before its actions): a value typed on
+a revision since left by a unit switch or a switch of input form is carried through the same change
+(:meth:`Entry.replayed`); one whose case was replaced wholesale is kept aside
+(:attr:`Workspace.unapplied`), shown beside its field with the reason, never dropped.
+
 Which case each sheet shows is :attr:`Workspace.selected`. The checked case of
 a draft (every problem found, :func:`crashcalc.case.check`) is derived on
 demand and never stored.
@@ -106,10 +112,34 @@ def _rounded(value):
     return value
 
 
+#: Revisions of an entry whose draft and cause are kept, so that a value typed on one of them can be
+#: carried to the current revision (:meth:`Entry.replayed`).
+KEPT_REVISIONS = 6
+
+
+class Unreplayable(ValueError):
+    """A typed value cannot be carried to its case's current revision (the case was replaced since)."""
+
+
+@dataclass(frozen=True)
+class Unapplied:
+    """A typed value that could not be applied: what was typed (in ``units``), why, and where."""
+
+    entry_id: str
+    path: str
+    value: object
+    units: str
+    reason: str
+
+
 @dataclass
 class Entry:
     """One named case of the library: its draft, its input forms, the draft as last opened (to tell an
-    edit) and a revision (bumped whenever the draft is replaced rather than edited field by field)."""
+    edit) and a revision (bumped whenever the draft is replaced rather than edited field by field).
+
+    ``causes`` says what made each recent revision (("units", system, US size form), ("form", kind,
+    form, forms before), or a change that cannot be replayed: ("replace", what)); ``past`` holds the
+    draft as it stood when each recent revision ended."""
 
     id: str
     draft: dict
@@ -118,6 +148,8 @@ class Entry:
     forms: dict = field(default_factory=dict)
     us_size: str = "weight"          # weight or mass: the form to restore when SI goes back to US
     aside: dict = field(default_factory=dict)   # kind -> what its last switch of form replaced (ASIDE)
+    causes: dict = field(default_factory=dict)  # revision -> what made it
+    past: dict = field(default_factory=dict)    # revision -> the draft when it ended
 
     @property
     def name(self) -> str:
@@ -136,10 +168,17 @@ class Entry:
     def edited(self) -> bool:
         return canonical_json(self.draft) != self.base
 
-    def set_draft(self, draft: dict, forms: dict | None = None, opened: bool = False) -> None:
+    def set_draft(self, draft: dict, forms: dict | None = None, opened: bool = False,
+                  cause: tuple = ("replace", "a new case")) -> None:
         """A new draft (and input forms: those of the draft's fields when not given); ``opened``: it is
-        the case as opened, so no edit yet."""
+        the case as opened, so no edit yet; ``cause``: what replaced the draft (see the class)."""
         kept = {k: self.forms[k] for k in KEPT_FORMS if k in self.forms}
+        self.past[self.revision] = self.draft
+        self.causes[self.revision + 1] = cause
+        for old in [r for r in self.past if r <= self.revision - KEPT_REVISIONS]:
+            del self.past[old]
+        for old in [r for r in self.causes if r <= self.revision - KEPT_REVISIONS]:
+            del self.causes[old]
         self.draft = draft
         self.forms = dict(forms) if forms is not None else {**derive_forms(draft), **kept}
         if opened:
@@ -159,14 +198,131 @@ class Entry:
         if units == "SI":
             self.us_size = self.forms.get("size", "weight")
         unedited = not self.edited
-        draft, base = (cs.convert_case(d, units) for d in (self.draft, json.loads(self.base)))
-        if units == "US" and self.us_size == "mass":
-            for d in (draft, base):
-                convert.to_size_form(d, "mass")
-        draft, base = _rounded(draft), _rounded(base)
+        draft, base = (converted_units(d, units, self.us_size) for d in (self.draft, json.loads(self.base)))
         self.aside = {}                   # what was set aside is in the other units
-        self.set_draft(draft, {**self.forms, "size": "mass" if units == "SI" else self.us_size})
+        self.set_draft(draft, {**self.forms, "size": "mass" if units == "SI" else self.us_size},
+                       cause=("units", units, self.us_size))
         self.base = canonical_json(draft if unedited else base)
+
+    def replayed(self, revision: int, path: str, value) -> list[tuple[str, object]]:
+        """The fields a value typed at ``path`` on ``revision`` changes in the current draft: the value
+        set in the draft as it stood then, carried through every change since (unit switches, switches
+        of input form), and compared with the same draft carried without it. :class:`Unreplayable`
+        saying why when a change since cannot be replayed (the case was replaced)."""
+        if revision not in self.past or any(r not in self.causes for r in range(revision + 1, self.revision + 1)):
+            raise Unreplayable("it was typed on a version of the case that is no longer kept")
+        without = copy.deepcopy(self.past[revision])
+        typed = copy.deepcopy(without)
+        set_path(typed, path, value)
+        for r in range(revision + 1, self.revision + 1):
+            cause = self.causes[r]
+            if cause[0] == "units":
+                without, typed = (converted_units(d, cause[1], cause[2]) for d in (without, typed))
+            elif cause[0] == "same":
+                continue
+            elif cause[0] == "form":
+                _, kind, form, forms = cause
+                try:
+                    without, typed = (converted(d, kind, form, forms)[0] for d in (without, typed))
+                except ValueError:
+                    raise Unreplayable("its input form was switched since") from None
+            else:
+                raise Unreplayable(f"the case was replaced since ({cause[1]})")
+        return differences(without, typed)
+
+
+def converted_units(draft: dict, units: str, us_size: str = "weight") -> dict:
+    """A draft in ``units`` as a switch of units writes it: converted with pint, a US case given by mass
+    (``us_size``) back by mass, every number to :data:`CONVERSION_DIGITS` significant digits."""
+    out = cs.convert_case(draft, units)
+    if units == "US" and us_size == "mass":
+        convert.to_size_form(out, "mass")
+    return _rounded(out)
+
+
+def get_value(draft: dict, path: str):
+    """The draft's value at ``path`` (None when it is not given, or the draft has no such place)."""
+    try:
+        return cs.get_path(draft, path)
+    except (KeyError, IndexError, TypeError, ValueError):
+        return None
+
+
+def set_path(draft: dict, path: str, value) -> None:
+    """``value`` at ``path`` of ``draft`` (see :meth:`Workspace.set_value`); ``ValueError`` naming the
+    part of the path the draft has no place for.
+
+    >>> d = {"vehicles": [{}, {}]}
+    >>> set_path(d, "vehicles.1.velocity.0", 3.0); d["vehicles"][1]
+    {'velocity': [3.0, None]}
+    >>> set_path(d, "vehicles.1.velocity.0", None); d["vehicles"][1]
+    {}
+    >>> set_path({"vehicles": "x"}, "vehicles.0.weight", 1.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: vehicles: the case holds no list or object here to write vehicles.0.weight into
+    """
+    parts = path.split(".")
+    cur = draft
+    for k, part in enumerate(parts[:-1]):
+        where = ".".join(parts[:k + 1])
+        if isinstance(cur, list):
+            if not part.isdigit() or int(part) >= len(cur):
+                raise ValueError(f"{where}: the case has no such item to write {path} into")
+            nxt = cur[int(part)]
+        elif isinstance(cur, dict):
+            nxt = cur.get(part)
+        else:
+            raise ValueError(f"{'.'.join(parts[:k]) or 'case'}: the case holds no list or object here to "
+                             f"write {path} into")
+        if nxt is None:                      # a vector not given yet: [x, y] with the other part empty
+            nxt = [None, None] if k == len(parts) - 2 and parts[-1] in ("0", "1") else \
+                [{}, {}] if where == "vehicles" else {}
+            if isinstance(cur, list):
+                cur[int(part)] = nxt
+            else:
+                cur[part] = nxt
+        elif not isinstance(nxt, (list, dict)):
+            raise ValueError(f"{where}: the case holds no list or object here to write {path} into")
+        cur = nxt
+    last = parts[-1]
+    if isinstance(cur, list):
+        if not last.isdigit() or int(last) >= len(cur):
+            raise ValueError(f"{path}: the case has no such item")
+        cur[int(last)] = value
+        if all(v is None for v in cur) and len(parts) >= 2:      # both parts emptied: the vector is not given
+            parent = draft
+            for part in parts[:-2]:
+                parent = parent[int(part)] if isinstance(parent, list) else parent[part]
+            if isinstance(parent, dict):
+                parent.pop(parts[-2], None)
+    elif value is None:
+        cur.pop(last, None)
+    else:
+        cur[last] = value
+
+
+def differences(before, after, path: str = "") -> list[tuple[str, object]]:
+    """(path, value) of every place where ``after`` differs from ``before``: objects and lists of equal
+    length compared item by item, anything else as a whole (None: removed).
+
+    >>> differences({"a": 1, "v": [{"m": 2}, {}]}, {"a": 1, "v": [{"m": 3}, {"w": 1}], "b": 0})
+    [('v.0.m', 3), ('v.1.w', 1), ('b', 0)]
+    """
+    if isinstance(before, dict) and isinstance(after, dict):
+        out = []
+        for k in [*before, *(k for k in after if k not in before)]:
+            out += differences(before.get(k), after.get(k), f"{path}.{k}" if path else str(k))
+        return out
+    if before is None and isinstance(after, list) and len(after) == 2 and path \
+            and not any(isinstance(v, (dict, list)) for v in after):
+        return [(f"{path}.{k}", v) for k, v in enumerate(after) if v is not None]   # a vector's given parts
+    if isinstance(before, list) and isinstance(after, list) and len(before) == len(after) and path:
+        out = []
+        for k, (b, a) in enumerate(zip(before, after)):
+            out += differences(b, a, f"{path}.{k}")
+        return out
+    return [] if before == after else [(path, after)]
 
 
 @dataclass
@@ -188,6 +344,7 @@ class Workspace:
     units: str = cs.DEFAULT_UNITS
     undo_snapshot: Snapshot | None = None
     next_id: int = 1
+    unapplied: dict = field(default_factory=dict)     # (entry id, path) -> Unapplied
 
     # ------------------------------------------------------------ building --
 
@@ -237,37 +394,71 @@ class Workspace:
 
     def set_value(self, entry_id: str, path: str, value) -> None:
         """The one writer of a field: ``value`` at ``path`` of the entry's draft; None removes the field
-        (an emptied input: the case layer then reports it missing, or uses the field's default)."""
-        draft = self.entry(entry_id).draft
-        parts = path.split(".")
-        cur = draft
-        for k, part in enumerate(parts[:-1]):
-            nxt = cur[int(part)] if isinstance(cur, list) else cur.get(part)
-            if nxt is None:                      # a vector not given yet: [x, y] with the other part empty
-                nxt = [None, None] if k == len(parts) - 2 and parts[-1] in ("0", "1") else {}
-                if isinstance(cur, list):
-                    cur[int(part)] = nxt
-                else:
-                    cur[part] = nxt
-            cur = nxt
-        last = parts[-1]
-        if isinstance(cur, list):
-            cur[int(last)] = value
-            if all(v is None for v in cur):      # both parts emptied: the vector is not given
-                parent = draft
-                for part in parts[:-2]:
-                    parent = parent[int(part)] if isinstance(parent, list) else parent[part]
-                parent.pop(parts[-2], None)
-        elif value is None:
-            cur.pop(last, None)
-        else:
-            cur[last] = value
+        (an emptied input: the case layer then reports it missing, or uses the field's default).
+        ``ValueError`` when the draft's shape has no place for the path (a hand-edited link's vehicles
+        that are not a list, say)."""
+        set_path(self.entry(entry_id).draft, path, value)
 
-    def update(self, entry_id: str, draft: dict, forms: dict | None = None) -> None:
-        """Replace one entry's draft by a converted form of itself (a change of input form, a goal
-        seek's answer): not an undoable replacement, but the widgets reseed."""
+    def apply_typed(self, entry_id: str, revision: int, path: str, value, widget: str = "") -> str | None:
+        """A value typed into a field of entry ``entry_id`` showing revision ``revision``: written where it
+        belongs now (:meth:`Entry.replayed` when the revision is not the current one), or kept aside in
+        :attr:`unapplied` with the reason. Returns a message for the user when the value's case is gone."""
+        try:
+            entry = self.entry(entry_id)
+        except KeyError:
+            return (f"A value typed into a case that was deleted meanwhile was not applied ({path} = "
+                    f"{value!r}).")
+        try:
+            changes = [(path, value)] if entry.revision == revision else entry.replayed(revision, path, value)
+        except Unreplayable as exc:
+            self.unapplied[(entry_id, path)] = Unapplied(entry_id, path, value, self._units_at(entry, revision),
+                                                        str(exc))
+            return None
+        try:
+            for p, v in changes:
+                if v != get_value(entry.draft, p):
+                    set_path(entry.draft, p, v)
+                block = p.rsplit(".", 1)[0] if "." in p else ""
+                if v is None and block and "." not in block and entry.draft.get(block) == {}:
+                    del entry.draft[block]            # an emptied block: the case has none
+        except ValueError as exc:
+            self.unapplied[(entry_id, path)] = Unapplied(entry_id, path, value, entry.units, str(exc))
+            return None
+        self.unapplied.pop((entry_id, path), None)
+        return None
+
+    @staticmethod
+    def _units_at(entry: Entry, revision: int) -> str:
+        past = entry.past.get(revision)
+        return (past.get("units") if isinstance(past, dict) else None) or entry.units
+
+    def apply_kept(self, entry_id: str, path: str) -> None:
+        """Apply a value kept aside (:attr:`unapplied`) to its case as it is now, converted from the units it
+        was typed in when they are not the case's."""
+        kept = self.unapplied.pop((entry_id, path), None)
+        if kept is None:
+            return
         entry = self.entry(entry_id)
-        entry.set_draft(copy.deepcopy(draft), forms if forms is not None else entry.forms)
+        changes = [(path, kept.value)]
+        if kept.units != entry.units:
+            blank = {"method": entry.method, "units": kept.units, "vehicles": [{}, {}]}
+            typed = copy.deepcopy(blank)
+            set_path(typed, path, kept.value)
+            changes = differences(converted_units(blank, entry.units, entry.us_size),
+                                  converted_units(typed, entry.units, entry.us_size))
+        for p, v in changes:
+            set_path(entry.draft, p, v)
+
+    def dismiss(self, entry_id: str, path: str) -> None:
+        """Forget a value kept aside (the user chose not to apply it)."""
+        self.unapplied.pop((entry_id, path), None)
+
+    def update(self, entry_id: str, draft: dict, forms: dict | None = None,
+               cause: tuple = ("replace", "a change of the whole case")) -> None:
+        """Replace one entry's draft by a converted form of itself (a change of input form, a goal
+        seek's answer): not an undoable replacement, but the widgets reseed. ``cause``: see :class:`Entry`."""
+        entry = self.entry(entry_id)
+        entry.set_draft(copy.deepcopy(draft), forms if forms is not None else entry.forms, cause=cause)
 
     def switch_form(self, entry_id: str, kind: str, form: str, solved=None) -> str:
         """Show an entry's case in another input form (:func:`converted`). Returns what is left to enter ("" when
@@ -292,7 +483,8 @@ class Workspace:
         else:
             draft, note = converted(base, kind, form, forms, solved)
         origin = aside if unedited else {"form": old, "fields": current}
-        self.update(entry_id, draft, {**entry.forms, kind: form})
+        replay = ("form", kind, form, dict(entry.forms)) if not unedited else ("replace", "a switch of input form")
+        self.update(entry_id, draft, {**entry.forms, kind: form}, cause=replay)
         if kind in ASIDE:
             entry.aside[kind] = {"form": origin["form"], "fields": origin["fields"], "as": _aside_fields(draft, kind)}
             removed = set(origin["fields"].get(1, {})) - {"fixed"}
@@ -314,7 +506,8 @@ class Workspace:
         target = units or self.units
         for sheet, case in cases.items():
             entry = self.entry(sheet)
-            entry.set_draft(copy.deepcopy(case), forms.get(sheet) if forms else None, opened=True)
+            entry.set_draft(copy.deepcopy(case), forms.get(sheet) if forms else None, opened=True,
+                            cause=("replace", what))
             entry.convert(target)
         self.convert_units(target)
 
@@ -327,6 +520,7 @@ class Workspace:
         self.entries, self.selected, self.units = snap.entries, snap.selected, snap.units
         for e in self.entries:
             e.revision = max(e.revision, revisions.get(e.id, 0)) + 1
+            e.past, e.causes = {}, {e.revision: ("replace", f"the undo of {snap.what}")}
         self.undo_snapshot = None
         return snap.what
 
@@ -352,12 +546,16 @@ class Workspace:
         self.selected[sheet] = entry_id
 
     def new_case(self, sheet: str) -> Entry:
-        """A fresh case for ``sheet``, nothing entered, in the input forms of the case the sheet showed;
-        added to the library and shown on the sheet."""
+        """A fresh, empty case for ``sheet``: two vehicles (no fixed object), nothing entered, no analysis
+        block, every input in its first form (only how the case is shown, its axes, and US weight or mass
+        are kept from the case the sheet showed); added to the library and shown on the sheet."""
         old = self.entry(sheet)
         entry = self.add({"method": sheet, "units": self.units, "name": self._unique("New case"),
                           "vehicles": [{}, {}]})
-        entry.forms = {**old.forms, "size": "mass" if self.units == "SI" else old.forms.get("size", "weight")}
+        kept = {k: old.forms[k] for k in KEPT_FORMS if k in old.forms}
+        entry.forms = {**derive_forms(entry.draft), **kept,
+                       "size": "mass" if self.units == "SI" else old.forms.get("size", "weight")}
+        entry.us_size = "weight" if self.units == "SI" else entry.forms["size"]
         self.selected[sheet] = entry.id
         return entry
 

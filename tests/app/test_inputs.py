@@ -47,7 +47,8 @@ def test_an_emptied_field_is_required_not_its_minimum():
     assert any("Required" in c for c in red(at))
     (msg,) = problems_shown(at)
     assert "vehicles.1.weight" in msg and not result_tables(at)            # no results of another case
-    assert not [b for b in at.get("download_button") if b.label.startswith("Download the COLM case")]
+    assert [b.label for b in at.get("download_button") if b.label.startswith("Download the COLM case")] == [
+        "Download the COLM case (JSON, 1 input problem)"]                 # the draft, said to have a problem
 
 
 @pytest.mark.parametrize("sheet, path, value, needle", [
@@ -70,7 +71,8 @@ def test_an_out_of_range_value_is_kept_shown_and_marked(sheet, path, value, need
     assert any(needle in c for c in red(at)), red(at)
     assert problems_shown(at) and not result_tables(at)
     title = "COLM" if sheet == "colm" else "PIM"
-    assert not [b for b in at.get("download_button") if b.label.startswith(f"Download the {title} case")]
+    assert [b.label for b in at.get("download_button") if b.label.startswith(f"Download the {title} case")] == [
+        f"Download the {title} case (JSON, 1 input problem)"]
     # fixing it brings the results back, those of the fixed case
     good = cs.get_path(cs.load(f"examples/{'colm_example1_continued' if sheet == 'colm' else 'pim_example1'}.json"),
                        path) if path != "g" else 32.17404855643045
@@ -80,14 +82,15 @@ def test_an_out_of_range_value_is_kept_shown_and_marked(sheet, path, value, need
 
 
 def test_a_problem_in_an_analysis_block_does_not_hide_the_sheet():
-    """A half-filled reconstruct block is the Reconstruct page's problem: the sheet keeps its results and says so,
-    and the case is not written to a file or a link until the block is fixed."""
+    """A half-filled reconstruct block is the Reconstruct page's problem: the sheet keeps its results and says so;
+    the file and the link hold the draft as it is, said to have problems."""
     at = start()
     workspace(at).set_value(workspace(at).selected["colm"], "reconstruct", {"unknowns": [{"path": "bounce"}]})
     run(at)
     assert result_tables(at) and not problems_shown(at)
     assert any("reconstruct block has" in w and "Reconstruct page" in w for w in warnings(at))
-    assert not [b for b in at.get("download_button") if b.label.startswith("Download the COLM case")]
+    (label,) = [b.label for b in at.get("download_button") if b.label.startswith("Download the COLM case")]
+    assert "input problem" in label
 
 
 # ------------------------------------------------------------------ finding 4 --

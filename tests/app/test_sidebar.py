@@ -10,7 +10,7 @@ import pytest
 
 from crashcalc import case as cs
 from crashcalc.units import factor
-from tests.app.helpers import (successes, workspace, case_of, errors, layout, load_example, number, open_page, run, set_units, shown,
+from tests.app.helpers import (successes, warnings, workspace, case_of, errors, layout, load_example, number, open_page, run, set_units, shown,
                                 start, widget)
 from tests.helpers import EXAMPLES
 from crashcalc.case import split_case, compare_case
@@ -134,7 +134,9 @@ def test_link_in_si_units():
 
 @pytest.mark.parametrize("params, part", [
     ({"colm": "not-a-case"}, "colm: not zlib-compressed data"),
-    ({"pim": base64.urlsafe_b64encode(zlib.compress(b'{"method": "pim"}')).decode()}, "pim: vehicles: missing"),
+    ({"pim": base64.urlsafe_b64encode(zlib.compress(b'{"method": "pim", "vehicles": "x"}')).decode()},
+     "pim: vehicles: must be a list of two objects"),
+    ({"pim": base64.urlsafe_b64encode(zlib.compress(b'[1, 2]')).decode()}, "pim: case: must be a JSON object"),
     ({"colm": link.encode_case(examples.load_example("Example 1")["pim"])}, "colm: method: the colm sheet needs"),
     ({"units": "furlongs"}, "units: must be US or SI"),
     ({"colm": "A" * 20_000}, "the limit is 16,384"),
@@ -143,6 +145,23 @@ def test_bad_link_shows_an_error_and_the_defaults(params, part):
     at = start(query=params)
     assert any("could not all be read" in e and part in e for e in errors(at)), errors(at)
     assert shown(at, layout(at, "colm"), "separation_speed.0") == "49.25"       # Example 1 continued
+
+
+def test_a_link_holding_a_draft_with_problems_opens_it_as_it_was_with_the_problems_marked():
+    """Issue 15, finding 2: the address bar holds what the screen shows, valid or not."""
+    draft = examples.load_example("Example 2")["pim"]
+    del draft["vehicles"][0]["mass"]
+    draft["reconstruct"] = {"unknowns": [{"path": "vehicles.0.speed"}], "evidence": [{"kind": "yaw_rate"}]}
+    at = start(query=link.query_params_for({"pim": draft}, "US")[0])
+    assert any("with input problems" in w for w in warnings(at)), warnings(at)
+    at = open_page(at, "pages/pim.py")
+    assert case_of(at, "pim") == draft
+    assert any("Required" in c.value for c in at.caption)
+    draft["restitution"] = 7.5
+    at = start(query=link.query_params_for({"pim": draft}, "US")[0])
+    at = open_page(at, "pages/pim.py")
+    assert case_of(at, "pim") == draft
+    assert any("got 7.5" in c.value for c in at.caption if ":red[" in c.value)
 
 
 def test_download_of_the_page_case():
