@@ -425,6 +425,60 @@ def switch_form(entry_id: str, revision: int, kind: str, form: str) -> None:
 
 
 # ------------------------------------------------------------------ the grid --
+#
+# A grid's number cells are text cells, read as numbers here. Streamlit's number cells (1.68 and 1.69) drop a
+# leading decimal point as the keys arrive (".75" became 75: a hundredfold error, silent), and the first
+# keys typed into a cell before its editor has loaded are lost ("0.55" became 5); a text cell keeps what
+# is typed once its editor is open. A cell that does not read as a number is written as the text typed, for
+# the case layer to name ("must be a number"). The grid's help says how to type into a cell.
+
+#: What every grid's help says about typing into a cell (there is no supported way to make a Streamlit
+#: grid take keys typed into a selected cell before its editor opens).
+GRID_TYPING = ("Double-click a cell, or select it and press Enter, then type; Enter or Tab keeps the value. Typing "
+               "straight into a selected cell can lose the first keys while its editor opens (a limitation of "
+               "Streamlit's grid), so check the cell after typing. A column pasted from a spreadsheet fills its "
+               "cells.")
+
+
+def cell_text(value) -> str | None:
+    """A number as a grid cell shows it: six significant digits (a unit switch's 1474.1752025 kg shows as
+    1474.18; the case keeps every digit until the cell is typed into); text as it is.
+
+    >>> cell_text(1474.1752025), cell_text(2500.0), cell_text(0.5640148), cell_text(-3.0e-7), cell_text(None)
+    ('1474.18', '2500', '0.564015', '-3e-07', None)
+    """
+    if value is None:
+        return None
+    if cs.is_number(value):
+        return f"{value:.6g}" if math.isfinite(value) else None
+    return str(value)
+
+
+def parse_cell(value):
+    """What a typed grid cell writes: a number when its text reads as one (".75", "1e3", "−2"), the text
+    itself when not (the case layer names it), None when empty.
+
+    >>> parse_cell(".75"), parse_cell(" 1e3 "), parse_cell("−2"), parse_cell("1,5"), parse_cell(" ")
+    (0.75, 1000.0, -2.0, '1,5', None)
+    """
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return None
+    if cs.is_number(value):
+        return float(value)
+    text = str(value).strip().replace("−", "-")
+    if not text:
+        return None
+    try:
+        x = float(text)
+    except ValueError:
+        return text
+    return x if math.isfinite(x) else text
+
+
+def _number_column(label: str, help: str | None = None, width=None, disabled: bool | None = None):
+    return st.column_config.TextColumn(label, help=" ".join(h for h in (help, GRID_TYPING) if h), width=width,
+                                       alignment="right", disabled=disabled)
+
 
 def grid(form: Form, key_name: str, rows: list[tuple[str, list]], columns: list[str], container=None) -> None:
     """A spreadsheet-style entry of numbers (``st.data_editor``): one row per quantity, one column per
@@ -453,13 +507,13 @@ def grid(form: Form, key_name: str, rows: list[tuple[str, list]], columns: list[
         values = []
         for row_paths in paths:
             v = form.value(row_paths[j]) if j < len(row_paths) and row_paths[j] is not None else None
-            values.append(float(v) if cs.is_number(v) and math.isfinite(v) else None)
+            values.append(cell_text(v))
         data[col] = values
-    frame = pd.DataFrame(data, index=labels, dtype="float64")   # lists, not Series: nothing realigned to NaN
+    frame = pd.DataFrame(data, index=labels, dtype="object")   # lists, not Series: nothing realigned to NaN
     where = container if container is not None else st
     where.data_editor(frame, key=key, num_rows="fixed", width="stretch",
                       column_config={"_index": st.column_config.TextColumn("Quantity", disabled=True),
-                                     **{c: st.column_config.NumberColumn(c, format="%s") for c in columns}},
+                                     **{c: _number_column(c) for c in columns}},
                       on_change=_grid_commit, args=(form.entry.id, form.entry.revision, key, paths, columns,
                                                     form.page, form.sae))
     problems = []
@@ -472,8 +526,9 @@ def grid(form: Form, key_name: str, rows: list[tuple[str, list]], columns: list[
                     continue
                 form.shown.add(err.field)
                 problems.append(f"{label}, {columns[j]}: {field_message(err)}")
+    slot = where.container()                   # the problems' place under the grid, kept when there are none
     for text in problems:
-        where.caption(f":red[{plain(text)}]")
+        slot.caption(f":red[{plain(text)}]")
 
 
 @events.safe
@@ -495,7 +550,7 @@ def _grid_commit(entry_id: str, revision: int, key: str, paths: list[list], colu
                                              "not written (choose the form above the grid to enter it).")
                 continue
             path = row_paths[j]
-            value = None if value is None or (isinstance(value, float) and math.isnan(value)) else float(value)
+            value = parse_cell(value)
             if sae:
                 value = sae_value(path, value)
             events.edit(entry_id, revision, path, value, key, order=1)
@@ -593,13 +648,14 @@ class Column:
         except KeyError:
             return None
         if self.kind == "number":
-            return float(value) if cs.is_number(value) and math.isfinite(value) else None
+            return cell_text(value) if cs.is_number(value) or isinstance(value, str) else None
         return value if isinstance(value, str) else None
 
     def put(self, record: dict, value) -> None:
-        """Write one cell into ``record`` (an emptied cell removes the field)."""
+        """Write one cell into ``record`` (an emptied cell removes the field; a number cell's text is read as
+        a number, :func:`parse_cell`)."""
         if self.kind == "number":
-            value = None if value is None or (isinstance(value, float) and math.isnan(value)) else float(value)
+            value = parse_cell(value)
         elif isinstance(value, str):
             value = value if value.strip() else None
         if self.write is not None:
@@ -632,13 +688,13 @@ def _records_of(form: Form, path: str) -> list[dict]:
 
 
 def _column_config(col: Column):
-    if col.kind == "number":     # "%s": the shortest text that reads back as the number, as typed ("plain"
-        #                            shows 20 decimals: 49.17 as 49.169999999999995)
-        return st.column_config.NumberColumn(col.label, format="%s", help=col.help, width=col.width)
+    if col.kind == "number":     # a text cell read as a number (see the grid's notes above)
+        return _number_column(col.label, col.help, col.width)
     if col.kind == "choice":
         labels = col.labels or {}
         return st.column_config.SelectboxColumn(col.label, options=list(col.options), help=col.help,
-                                                format_func=lambda v: labels.get(v, str(v)), width=col.width)
+                                                format_func=lambda v: labels.get(v, "" if v is None else str(v)),
+                                                width=col.width)
     return st.column_config.TextColumn(col.label, help=col.help, width=col.width)
 
 
@@ -646,36 +702,36 @@ def records(form: Form, path: str, columns: list[Column], *, container=None, hei
     """A grid (``st.data_editor``) whose rows are the records of the list at ``path`` (a block's unknowns,
     its evidence, its input distributions): cells typed, rows added and deleted.
 
-    The grid is seeded with the draft's records when its key is new (the entry's revision and the columns
-    are part of the key) and shows those records plus the edits Streamlit keeps for it; each change writes
-    the whole list once, through :meth:`workbench.workspace.Workspace.set_value`, and writes nothing when
-    the draft already holds it. An emptied list removes the field (and an emptied block the block). The
-    problems of the records are listed under the grid, by row and column.
+    The grid is seeded with the draft's records when its widget is new (the entry's revision is part of its
+    key; a grid whose page was left is new when the page is shown again) and shows those records plus the
+    edits Streamlit keeps for it; each change records the whole list once (:func:`workbench.events.edit`),
+    and nothing when the draft already holds it. An emptied list removes the field (and an emptied block
+    the block). The problems of the records are listed under the grid, by row and column, in a container of
+    their own.
     """
-    import hashlib
-
     import pandas as pd
 
-    signature = hashlib.sha1(repr([(c.name, c.kind, c.options, sorted((c.labels or {}).items()))
-                                   for c in columns]).encode()).hexdigest()[:10]
-    key = form.key(f"records:{path}:{signature}")
+    key = form.key(f"records:{path}")
     seeded = f"_seed:{key}"
     if seeded not in st.session_state or key not in st.session_state:
-        # A grid's edits live in its widget, relative to the records it was first drawn with; a widget
-        # Streamlit forgot (its page was left) is drawn anew, from the draft as it is now.
-        st.session_state[seeded] = _records_of(form, path)
-    base = st.session_state[seeded]
+        # A grid's edits live in its widget, relative to the records and columns it was first drawn with: the
+        # widget must stay the same widget while it is being typed into (a new one would lose what is being
+        # typed), so both are kept with it. A widget Streamlit forgot (its page was left) is drawn anew, from
+        # the draft as it is now, with the columns as they are now.
+        st.session_state[seeded] = (_records_of(form, path), list(columns))
+    base, columns = st.session_state[seeded]
     data = {}
     for col in columns:
         cells = [col.cell(r) for r in base]
-        data[col.name] = pd.Series(cells, dtype="float64" if col.kind == "number" else "object")
+        data[col.name] = pd.Series(cells, dtype="object")
     where = container if container is not None else st
     where.data_editor(pd.DataFrame(data), key=key, num_rows="dynamic", hide_index=True, width="stretch",
                       height=height, placeholder="", column_config={c.name: _column_config(c) for c in columns},
                       on_change=_records_commit, args=(form.entry.id, form.entry.revision, key, path, columns,
                                                        form.page))
+    slot = where.container()                   # the problems' place under the grid, kept when there are none
     for text in record_problems(form, path, columns):
-        where.caption(f":red[{plain(text)}]")
+        slot.caption(f":red[{plain(text)}]")
 
 
 def record_problems(form: Form, path: str, columns: list[Column]) -> list[str]:
@@ -728,7 +784,8 @@ def _records_commit(entry_id: str, revision: int, key: str, path: str, columns: 
     """The grid's records as they now stand (its seed with every edit the grid holds), recorded as the
     list's value; an emptied list removes the field (and :meth:`Workspace.apply_typed` an emptied block)."""
     navigation.note_commit(page)
-    rows = applied(st.session_state.get(f"_seed:{key}", []), st.session_state.get(key) or {}, columns)
+    base = st.session_state.get(f"_seed:{key}", ([], columns))[0]
+    rows = applied(base, st.session_state.get(key) or {}, columns)
     current = _current(entry_id, path)
     if rows == (current if isinstance(current, list) else []):
         return
@@ -752,7 +809,9 @@ def segments(form: Form, vehicle: int, container=None) -> None:
 
     The whole list is written at once (``vehicles.i.travel``); rows after the last filled one are left out,
     an emptied row in between stays as an empty segment (the case layer names what it lacks), and an empty
-    table removes the field. Rows keep their places, so the table's edits apply idempotently.
+    table removes the field. Rows keep their places, so the table's edits apply idempotently. The table
+    always has :data:`SEGMENT_ROWS` rows (about five in view, the rest a scroll away): a table that grew a
+    row as one was filled would be a new widget, and what was being typed into its next cell would be lost.
     """
     import pandas as pd
 
@@ -760,26 +819,28 @@ def segments(form: Form, vehicle: int, container=None) -> None:
     form.shown_paths.extend(f"{path}.0.{name}" for name, _, _ in SEGMENT_COLUMNS)
     current = form.raw(path)
     given = current if isinstance(current, list) else []
-    n = min(max(len(given) + 1, 2), SEGMENT_ROWS)
-    key = form.key(f"segments:{vehicle}:{n}")
+    n = SEGMENT_ROWS
+    key = form.key(f"segments:{vehicle}")
     unit = unit_text("length", form.system)
     data = {}
     for name, _, _ in SEGMENT_COLUMNS:
-        col = [seg.get(name) if isinstance(seg, dict) and cs.is_number(seg.get(name)) else None for seg in given]
+        col = [cell_text(seg.get(name)) if isinstance(seg, dict) else None for seg in given[:n]]
         data[name] = col + [None] * (n - len(col))
-    frame = pd.DataFrame(data, index=[str(k + 1) for k in range(n)], dtype="float64")
+    frame = pd.DataFrame(data, index=[str(k + 1) for k in range(n)], dtype="object")
     config = {"_index": st.column_config.TextColumn("Segment", disabled=True, width=SEGMENT_WIDTHS["_index"],
                                                     help="In the order driven, from separation to rest")}
     for name, header, meaning in SEGMENT_COLUMNS:
         default = spec_for(f"{path}.0.{name}").default
-        config[name] = st.column_config.NumberColumn(
-            f"{header} [{unit}]" if name == "distance" else header, format="plain", width=SEGMENT_WIDTHS[name],
-            help=meaning[0].upper() + meaning[1:] + (f"; empty: {default:g}" if default is not None else ""))
+        config[name] = _number_column(
+            f"{header} [{unit}]" if name == "distance" else header, width=SEGMENT_WIDTHS[name],
+            help=meaning[0].upper() + meaning[1:] + (f"; empty: {default:g}." if default is not None else "."))
     where = container if container is not None else st
     where.data_editor(frame, key=key, num_rows="fixed", width="stretch", column_config=config,
+                      height=SEGMENT_HEIGHT,
                       on_change=_segments_commit, args=(form.entry.id, form.entry.revision, key, vehicle, n,
                                                         form.page))
     headers = {name: header for name, header, _ in SEGMENT_COLUMNS}
+    slot = where.container()                   # the problems' place under the table, kept when there are none
     for err in form.problems_at(path):
         if err.field in form.shown:
             continue
@@ -787,11 +848,13 @@ def segments(form: Form, vehicle: int, container=None) -> None:
         rest = err.field[len(path) + 1:].split(".") if err.field != path else []
         at = f"Segment {int(rest[0]) + 1}, {headers.get(rest[1], rest[1])}: " if len(rest) == 2 else \
             f"Segment {int(rest[0]) + 1}: " if len(rest) == 1 and rest[0].isdigit() else ""
-        where.caption(f":red[{plain(at + field_message(err))}]")
+        slot.caption(f":red[{plain(at + field_message(err))}]")
 
 
-#: Most rows a segment table shows (the case layer takes at most 10 segments).
+#: Rows of a segment table (the case layer takes at most 10 segments), and its height [px]: the header and
+#: about five rows in view.
 SEGMENT_ROWS = 10
+SEGMENT_HEIGHT = 35 * 6 + 3
 
 
 def segment_list(before: list, edits: dict, rows: int) -> list | None:
@@ -809,10 +872,11 @@ def segment_list(before: list, edits: dict, rows: int) -> list | None:
         for name, value in cells.items():
             if name not in {c[0] for c in SEGMENT_COLUMNS}:
                 continue
-            if value is None or (isinstance(value, float) and math.isnan(value)):
+            value = parse_cell(value)
+            if value is None:
                 seg.pop(name, None)
             else:
-                seg[name] = float(value)
+                seg[name] = value
     while table and not table[-1]:
         table.pop()
     return table or None

@@ -179,9 +179,11 @@ def test_brach2007_example1_travel_segments_on_the_page():
         if path == "restitution":
             continue
         assert float(shown(at, tabs, path)) == pytest.approx(float(text), abs=0.5 * 10 ** -len(text.split(".")[1])), path
-    (table,) = [d for d in at.dataframe if d.key and d.key.startswith(widget_key(at, "colm", "segments:0:"))]
-    assert table.value["distance"].tolist()[:2] == pytest.approx([40.0, 26.8431], abs=1e-4)
-    assert table.value["drag_factor"].tolist()[:2] == [0.7, 0.7]
+    (table,) = [d for d in at.dataframe if d.key == widget_key(at, "colm", "segments:0")]
+    assert table.value["distance"].tolist()[:2] == ["40", "26.8431"]       # text cells, six digits shown
+    assert table.value["distance"].iloc[2:].isna().all()
+    assert table.value["drag_factor"].tolist()[:2] == ["0.7", "0.7"]
+    assert len(table.value) == 10                       # always ten rows: a table that grew would be a new widget
 
 
 def test_separation_forms_keep_fig3_and_come_back_as_typed():
@@ -361,8 +363,8 @@ def test_the_grid_shows_the_case_values():
     at.session_state["entry_mode"] = "grid"
     run(at)
     grid = next(d for d in at.dataframe if d.key == widget_key(at, "colm", "grid:vehicles"))
-    assert grid.value.loc["Weight W [lb]"].tolist() == [2500.0, 2500.0]
-    assert grid.value.loc["Drag factor f"].tolist() == [0.5640148, 0.7]
+    assert grid.value.loc["Weight W [lb]"].tolist() == ["2500", "2500"]          # text cells, six digits shown
+    assert grid.value.loc["Drag factor f"].tolist() == ["0.564015", "0.7"]
 
 
 def test_the_grid_of_a_fixed_object_and_a_separation_speed():
@@ -370,8 +372,8 @@ def test_the_grid_of_a_fixed_object_and_a_separation_speed():
     at.session_state["entry_mode"] = "grid"
     run(at)
     grid = next(d for d in at.dataframe if d.key == widget_key(at, "colm", "grid:vehicles"))
-    assert grid.value.loc["Separation speed V [ft/s]"].tolist()[0] == 0.0
-    assert grid.value.loc["Stiffness A [lb/in]"].tolist()[0] == pytest.approx(300.8636, abs=1e-4)
+    assert grid.value.loc["Separation speed V [ft/s]"].tolist()[0] == "0"
+    assert grid.value.loc["Stiffness A [lb/in]"].tolist()[0] == "300.864"             # 300.8636... to six digits
     assert grid.value.loc["Pole or tree diameter [ft]"].isna().all()
 
 
