@@ -1,8 +1,17 @@
-"""The workbench's few style rules, put on every page once per run by app.py."""
+"""The workbench's few style rules and its one script, put on every page once per run by app.py.
+
+The script (``assets/grid_keys.js``) keeps the keys typed into a grid cell before the cell's editor has
+opened (Streamlit's grids lost them: "0.05" became 5); see its header.
+"""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import streamlit as st
+
+#: The grids' key keeper (assets/grid_keys.js), sent with every page.
+GRID_KEYS = "<script>" + (Path(__file__).parent / "assets" / "grid_keys.js").read_text(encoding="utf-8") + "</script>"
 
 CSS = """<style>
 /* value columns of every results table right-aligned, digits in columns (all but the first and last) */
@@ -52,3 +61,4 @@ PRESENTATION_CSS = "<style>html { font-size: 20px; }</style>"
 
 def apply() -> None:
     st.html(CSS + (PRESENTATION_CSS if st.session_state.get("presentation") else ""))
+    st.html(GRID_KEYS, unsafe_allow_javascript=True)

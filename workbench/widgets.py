@@ -687,15 +687,26 @@ def _records_of(form: Form, path: str) -> list[dict]:
     return [copy.deepcopy(r) if isinstance(r, dict) else {} for r in value] if isinstance(value, list) else []
 
 
+#: Widths of a records grid's columns [px], by the size a :class:`Column` asks for (a number column: "small").
+#: Fixed widths keep a grid's layout the same whatever its cells hold, and say where each cell is.
+CELL_WIDTHS = {"small": 112, "medium": 220, "large": 320}
+
+
+def cell_width(col: Column) -> int:
+    """The width [px] of a records grid's column."""
+    return CELL_WIDTHS[col.width or ("small" if col.kind == "number" else "medium")]
+
+
 def _column_config(col: Column):
+    width = cell_width(col)
     if col.kind == "number":     # a text cell read as a number (see the grid's notes above)
-        return _number_column(col.label, col.help, col.width)
+        return _number_column(col.label, col.help, width)
     if col.kind == "choice":
         labels = col.labels or {}
         return st.column_config.SelectboxColumn(col.label, options=list(col.options), help=col.help,
                                                 format_func=lambda v: labels.get(v, "" if v is None else str(v)),
-                                                width=col.width)
-    return st.column_config.TextColumn(col.label, help=col.help, width=col.width)
+                                                width=width)
+    return st.column_config.TextColumn(col.label, help=col.help, width=width)
 
 
 def records(form: Form, path: str, columns: list[Column], *, container=None, height: int | str = "auto") -> None:
@@ -725,7 +736,7 @@ def records(form: Form, path: str, columns: list[Column], *, container=None, hei
         cells = [col.cell(r) for r in base]
         data[col.name] = pd.Series(cells, dtype="object")
     where = container if container is not None else st
-    where.data_editor(pd.DataFrame(data), key=key, num_rows="dynamic", hide_index=True, width="stretch",
+    where.data_editor(pd.DataFrame(data), key=key, num_rows="dynamic", hide_index=True, width="content",
                       height=height, placeholder="", column_config={c.name: _column_config(c) for c in columns},
                       on_change=_records_commit, args=(form.entry.id, form.entry.revision, key, path, columns,
                                                        form.page))

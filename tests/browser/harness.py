@@ -334,3 +334,185 @@ def screenshot(page, path, width: int | None = None, until=None, margin: int | N
     page.screenshot(path=str(path), animations="disabled", caret="hide",
                     clip={"x": 0, "y": 0, "width": width, "height": height})
     return Path(path)
+
+
+# ============================================================ what the session holds ==
+
+def url_cases(page) -> dict[str, dict]:
+    """The sheet cases the address bar holds (decoded as the app decodes a link), by sheet."""
+    from urllib.parse import parse_qs, urlparse
+
+    from workbench import link
+
+    query = parse_qs(urlparse(page.url).query)
+    return {sheet: link.decode_case(query[sheet][0]) for sheet in ("colm", "pim") if sheet in query}
+
+
+def download_case(page, tmp_path, name: str = "case.json") -> dict:
+    """Click the sidebar's "Download the ... case" button and read the file it gives."""
+    import json
+
+    button = sidebar(page).get_by_role("button", name="Download the ")
+    with page.expect_download(timeout=RUN_TIMEOUT) as info:
+        button.first.click()
+    path = Path(tmp_path) / name
+    info.value.save_as(path)
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+_FIELD_CLASS_JS = """(path) => {
+    const want = new RegExp('^st-key-in-c[0-9]+-[0-9]+-' + path.replace(/[.]/g, '-') + '$');
+    for (const el of document.querySelectorAll('[class*="st-key-in-"]')) {
+        for (const c of el.classList) { if (want.test(c)) return c; }
+    }
+    return null;
+}"""
+
+
+def field(page, path: str):
+    """The input of the form field bound to case path ``path`` (Streamlit gives a keyed widget the class
+    ``st-key-<key>``; the workbench keys a field ``in:<entry>:<revision>:<path>``)."""
+    cls = page.evaluate(_FIELD_CLASS_JS, path)
+    if cls is None:
+        raise AssertionError(f"no field of {path} on the page")
+    return page.locator(f".{cls}").locator("input, textarea").first
+
+
+def fields(page) -> dict[str, object]:
+    """Every number field on the page: case path -> its input."""
+    classes = page.evaluate("""() => Array.from(document.querySelectorAll('[class*="st-key-in-"]'))
+        .filter(el => el.querySelector('input[type="number"]'))
+        .flatMap(el => Array.from(el.classList).filter(c => /^st-key-in-c[0-9]+-[0-9]+-/.test(c)))""")
+    out = {}
+    for cls in classes:
+        path = cls.split("-", 5)[-1].replace("-", ".")
+        out[path] = page.locator(f".{cls}").locator("input").first
+    return out
+
+
+def grid_rows(editor) -> list[list[str]]:
+    """The cells of a data editor as its accessibility table holds them (glide draws the grid on a canvas)."""
+    return [[td.inner_text() for td in tr.locator('td[role="gridcell"]').all()]
+            for tr in editor.locator('tbody tr[role="row"]').all()]
+
+
+GRID_ROW = 35       # [px] a data editor's row (its header too)
+
+
+def _selected(editor) -> tuple[int, int] | None:
+    """The (row, column) of the cell the grid has selected, from its accessibility table (rows and columns
+    counted from 0, the header and the row markers left out)."""
+    cell = editor.locator('td[aria-selected="true"]').first
+    if not cell.count():
+        return None
+    row = cell.locator("xpath=..").get_attribute("aria-rowindex")
+    return int(row) - 2, int(cell.get_attribute("aria-colindex")) - 1
+
+
+_EDITING = 'input.gdg-input, textarea.gdg-input, [role="option"]'
+
+
+def _close_editor(page) -> None:
+    if page.locator(_EDITING).count():
+        page.keyboard.press("Escape")
+        page.wait_for_timeout(80)
+
+
+def add_row(page, editor) -> None:
+    """Add an empty row to a data editor with its toolbar's "Add row" (the editor it opens is closed)."""
+    editor.scroll_into_view_if_needed()
+    editor.hover()
+    editor.get_by_role("button", name="Add row").click()
+    page.keyboard.press("Escape")
+    settle(page)
+
+
+def column_centres(page, editor, step: int = 16) -> list[float]:
+    """Where each column of a data editor is: the x [px, from the grid's left edge] of the middle of each
+    column, found by clicking along the grid (its first two rows in turn: a click on the cell already
+    selected would open its editor) and reading which cell the grid selected (glide draws the grid on a
+    canvas, and a column's width depends on the layout). The grid needs two rows."""
+    if len(grid_rows(editor)) < 2:
+        raise AssertionError("column_centres needs a grid of two rows or more")
+    editor.scroll_into_view_if_needed()
+    box = editor.bounding_box()
+    spans: dict[int, list[float]] = {}
+    for k, x in enumerate(range(4, int(box["width"]) - 4, step)):
+        row = k % 2
+        page.mouse.click(box["x"] + x, box["y"] + GRID_ROW * (row + 1) + GRID_ROW / 2)
+        for _ in range(12):
+            page.wait_for_timeout(25)
+            at = _selected(editor)
+            if at is not None and at[0] == row:
+                spans.setdefault(at[1], []).append(x)
+                break
+        _close_editor(page)
+    page.keyboard.press("Escape")
+    settle(page)
+    if not spans:
+        raise AssertionError("no cell of the grid could be selected")
+    return [(min(spans[c]) + max(spans[c])) / 2 for c in sorted(spans)]
+
+
+def _open(page, editor, row: int, col: int, centres: list[float]) -> None:
+    """Open the editor of cell (``row``, ``col``) as a user does: a click on the cell (``centres``: see
+    :func:`column_centres`), then Enter when the click only selected it (a click on a cell already selected
+    opens its editor). A new row (``row`` one past the last) is added first with the grid's toolbar."""
+    editor.scroll_into_view_if_needed()
+    if row == len(grid_rows(editor)):
+        add_row(page, editor)
+    box = editor.bounding_box()
+    x, y = box["x"] + centres[col], box["y"] + GRID_ROW * (row + 1) + GRID_ROW / 2
+    for _ in range(3):      # the first click after a cell's editor closed may only take the focus back
+        page.mouse.click(x, y)
+        for _ in range(20):                         # the accessibility table follows the canvas a moment later
+            page.wait_for_timeout(25)
+            if page.locator(_EDITING).count() or _selected(editor) == (row, col):
+                break
+        if page.locator(_EDITING).count():
+            return
+        if _selected(editor) == (row, col):
+            page.keyboard.press("Enter")
+            page.locator(_EDITING).first.wait_for(state="visible", timeout=10_000)
+            return
+    raise AssertionError(f"three clicks on cell {(row, col)} left {_selected(editor)} selected")
+
+
+def grid_type(page, editor, row: int, col: int, text: str, centres: list[float]) -> None:
+    """Type ``text`` into cell (``row``, ``col``) of a data editor as a quick user does: open the cell's editor
+    (:func:`_open`) and, as soon as it shows, type at full speed and press Enter."""
+    _open(page, editor, row, col, centres)
+    cell = page.locator("input.gdg-input, textarea.gdg-input").first
+    cell.wait_for(state="visible", timeout=10_000)
+    cell.fill(text)
+    page.keyboard.press("Enter")
+
+
+def grid_click_type(page, editor, row: int, col: int, text: str, centres: list[float], look_ms: int = 1000,
+                    key_ms: int = 0) -> None:
+    """A spreadsheet user's way into a cell: one click on cell (``row``, ``col``), a look that the grid shows it
+    selected (at most ``look_ms``: a user who sees nothing happen types anyway), then ``text`` typed straight
+    into the cell (which opens its editor) at full speed, and Enter."""
+    editor.scroll_into_view_if_needed()
+    box = editor.bounding_box()
+    page.mouse.click(box["x"] + centres[col], box["y"] + GRID_ROW * (row + 1) + GRID_ROW / 2)
+    for _ in range(look_ms // 25):
+        if _selected(editor) == (row, col) or page.locator(_EDITING).count():
+            break
+        page.wait_for_timeout(25)
+    page.keyboard.type(text, delay=key_ms)
+    page.keyboard.press("Enter")
+
+
+def grid_choose(page, editor, row: int, col: int, option: str, centres: list[float]) -> None:
+    """Choose ``option`` in the choice cell (``row``, ``col``) of a data editor: its list opened
+    (:func:`_open`), a click on the option."""
+    _open(page, editor, row, col, centres)
+    page.get_by_role("option", name=option, exact=True).click()
+
+
+def active_label(page) -> str:
+    """What has the keyboard focus: its accessible label (or its text), shortened."""
+    return page.evaluate("""() => { const a = document.activeElement;
+        return a ? (a.getAttribute('aria-label') || a.innerText || a.tagName).slice(0, 60) : ''; }""")
+
