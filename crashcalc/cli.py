@@ -5,11 +5,16 @@ Results go to stdout as JSON (UTF-8; ``sweep --format csv`` as CSV, ``report -o 
 and stderr:
 
 * 0: success; stderr stays empty (numpy's RuntimeWarnings and every other
-  Python warning are kept off it);
+  Python warning are kept off it), but for a Monte Carlo run's own warnings
+  (:class:`crashcalc.montecarlo.RunWarning`: every sample refused, fewer
+  than half valid), one line each after the result;
 * 2: a bad input (the case file, standard input, an option): one line on
   stderr naming the field, the option or the file, and the valid range;
-* 1: the result could not be written (a full disk, a closed pipe) or an
-  internal error: one line on stderr;
+  every number option is bounded by its argparse ``type`` (:func:`whole`,
+  :func:`finite`) before anything is computed;
+* 1: the result could not be written (a full disk, a closed pipe, a ``-o``
+  or ``--samples`` file that cannot be: :class:`~crashcalc.validation.OutputError`)
+  or an internal error: one line on stderr;
 * 130: interrupted.
 
 Never a traceback. A command is a function of the parsed arguments that
@@ -23,7 +28,9 @@ import argparse
 import datetime
 import io
 import json
+import math
 import os
+import re
 import sys
 import warnings
 from pathlib import Path
@@ -33,8 +40,10 @@ import numpy as np
 
 from . import case as cs
 from . import frames
+from .case.blocks import MAX_SAMPLES, MAX_SEED, MAX_STARTS
 from .seek import seek
-from .validation import InputError
+from .sweep import MAX_POINTS
+from .validation import InputError, OutputError
 
 EPILOG = """examples:
   python -m crashcalc solve examples/colm_example1.json
@@ -56,6 +65,13 @@ MAX_MESSAGE_CHARS = 2000
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # argparse takes "-1e400", "-inf" and "-1e3" for options (it knows only "-1" and "-1.5" as numbers), so
+        # that "--range -1e3 5" failed with "expected 2 arguments": every number literal is a value here (no
+        # option of this parser looks like a number)
+        self._negative_number_matcher = NEGATIVE_NUMBER
+
     def error(self, message):   # one line, status 2
         raise _UsageError(message)
 
@@ -64,6 +80,10 @@ class _Parser(argparse.ArgumentParser):
         if out is None:
             raise _OutputError("cannot write to standard output: closed")
         out.write(self.format_help())
+
+
+#: A negative number literal as an option's value (``-1e3``, ``-.5``, ``-inf``, ``-1_000``), not an option.
+NEGATIVE_NUMBER = re.compile(r"^-(?:(?:\d[\d_]*(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?|inf|infinity|nan)$", re.IGNORECASE)
 
 
 class _UsageError(Exception):
@@ -76,13 +96,82 @@ class _OutputError(Exception):
 
 def _indent(text: str) -> int:
     """``--indent``: an integer from 0 to :data:`MAX_INDENT`."""
-    try:
-        n = int(text)
-    except ValueError:
-        n = None
+    n = _integer(text)
     if n is None or not 0 <= n <= MAX_INDENT:
         raise argparse.ArgumentTypeError(f"must be an integer from 0 to {MAX_INDENT}; got {cs.short(text)}")
     return n
+
+
+#: Longest text of a number option read [characters]: "10000000" or "1e7" is short; a longer one is refused
+#: before Python converts it (int() of 4,300 digits and more is refused by Python itself, with a message
+#: naming no option).
+MAX_NUMBER_CHARS = 40
+
+
+def _given(text: str) -> str:
+    """An option's text as a message quotes it: JSON, a long one cut with its length.
+
+    >>> _given("2.5"), _given("1" + "0" * 400)
+    ('"2.5"', '"1000000000000000000000000000000000000000…" (401 characters)')
+    """
+    if len(text) <= MAX_NUMBER_CHARS:
+        return json.dumps(text, ensure_ascii=False)
+    return json.dumps(text[:MAX_NUMBER_CHARS], ensure_ascii=False)[:-1] + f'…" ({len(text):,} characters)'
+
+
+def _integer(text: str) -> int | None:
+    """``text`` as an int when it is an integer literal ("12", "+3", "1_000"), else None (no float parsed)."""
+    t = text.strip()
+    if len(t) > MAX_NUMBER_CHARS or not t.isascii():    # int() also reads other scripts' digits ("١٢")
+        return None
+    try:
+        return int(t)
+    except ValueError:
+        return None
+
+
+def whole(low: int, high: int, high_text: str = ""):
+    """The argparse ``type`` of an integer option from ``low`` to ``high``: an integer literal, or a number
+    literal of a whole value ("1e5", "100000.0"); anything else (a fraction, inf, nan, a 400-digit literal,
+    a value out of range) is refused with one line naming the option and the range, before the value is used.
+
+    >>> whole(1, 10)("1e1"), whole(0, 2 ** 63 - 1)("9223372036854775807")
+    (10, 9223372036854775807)
+    """
+    span = f"a whole number from {low:,} to {high_text or f'{high:,}'}"
+
+    def parse(text: str) -> int:
+        n = _integer(text)
+        if n is None and len(text.strip()) <= MAX_NUMBER_CHARS and text.isascii():
+            try:
+                f = float(text)
+            except ValueError:
+                f = math.nan
+            if math.isfinite(f) and f == math.floor(f):
+                n = int(f)
+        if n is None or not low <= n <= high:
+            raise argparse.ArgumentTypeError(f"must be {span}; got {_given(text)}")
+        return n
+
+    parse.__name__ = "whole number"       # what argparse calls the type in its own messages
+    return parse
+
+
+def finite(text: str) -> float:
+    """The argparse ``type`` of a number option (a range's end, a sweep's value): a finite number, read
+    before it is used (inf, nan and 1e400 are refused with one line naming the option).
+
+    >>> finite("2.5"), finite("-1e3")
+    (2.5, -1000.0)
+    """
+    t = text.strip()
+    try:
+        f = float(t) if len(t) <= MAX_NUMBER_CHARS and t.isascii() else math.nan
+    except ValueError:
+        f = math.nan
+    if not math.isfinite(f):
+        raise argparse.ArgumentTypeError(f"must be a finite number; got {_given(text)}")
+    return f
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -98,7 +187,7 @@ def build_parser() -> argparse.ArgumentParser:
     k.add_argument("case", help="case JSON file ('-' for standard input)")
     k.add_argument("--vary", required=True, metavar="PATH", help="input to solve, e.g. vehicles.0.drag_factor")
     k.add_argument("--target", required=True, metavar="NAME=VALUE", help="result and its target, e.g. restitution=0")
-    k.add_argument("--range", nargs=2, type=float, metavar=("LO", "HI"), help="search range for the input")
+    k.add_argument("--range", nargs=2, type=finite, metavar=("LO", "HI"), help="search range for the input")
     c = sub.add_parser("schema", help="print the JSON Schema of case files (docs/case.schema.json)")
     r = sub.add_parser("report", help="make the case report (inputs, results, warnings, diagrams, method) as a PDF")
     r.add_argument("case", help="case JSON file of method colm, pim or compare ('-' for standard input)")
@@ -114,24 +203,26 @@ def _add_analysis_commands(sub) -> list:
     """The reconstruct, montecarlo and sweep subcommands (crashcalc.reconstruct, .montecarlo, .sweep)."""
     r = sub.add_parser("reconstruct", help="solve the case's reconstruct block by weighted least squares")
     r.add_argument("case", help="case JSON file with a reconstruct block ('-' for standard input)")
-    r.add_argument("--starts", type=float, metavar="K", help="spread starts besides the case's values (default: "
-                                                             "the block's, 4)")
+    r.add_argument("--starts", type=whole(0, MAX_STARTS), metavar="K",
+                   help=f"spread starts besides the case's values, 0 to {MAX_STARTS} (default: the block's, 4)")
     m = sub.add_parser("montecarlo", help="Monte Carlo of the case's uncertainty block")
     m.add_argument("case", help="case JSON file with an uncertainty block ('-' for standard input)")
-    m.add_argument("--n", type=float, metavar="N", help="samples, 1 to 10,000,000 (default: the block's)")
-    m.add_argument("--seed", type=float, metavar="S", help="seed (default: the block's)")
+    m.add_argument("--n", type=whole(1, MAX_SAMPLES), metavar="N",
+                   help=f"samples, 1 to {MAX_SAMPLES:,} (default: the block's)")
+    m.add_argument("--seed", type=whole(0, MAX_SEED, "2^63 - 1"), metavar="S",
+                   help="seed, 0 to 2^63 - 1 (default: the block's)")
     m.add_argument("--output", action="append", metavar="PATH", help="result path to report (repeatable)")
     m.add_argument("--samples", metavar="FILE", help="write every sample to FILE (.csv or .parquet)")
     w = sub.add_parser("sweep", help="one input over a range (two: a grid), chosen outputs, as a table")
     w.add_argument("case", help="case JSON file ('-' for standard input)")
     w.add_argument("--vary", action="append", required=True, metavar="PATH",
                    help="input to vary (once, or twice for a grid)")
-    w.add_argument("--range", action="append", nargs=2, type=float, metavar=("LO", "HI"),
+    w.add_argument("--range", action="append", nargs=2, type=finite, metavar=("LO", "HI"),
                    help="range of each --vary, in order")
-    w.add_argument("--values", action="append", nargs="+", type=float, metavar="V",
+    w.add_argument("--values", action="append", nargs="+", type=finite, metavar="V",
                    help="explicit values of a --vary instead of a range")
-    w.add_argument("--steps", action="append", type=float, metavar="K",
-                   help="points of each range (one for all)")
+    w.add_argument("--steps", action="append", type=whole(1, MAX_POINTS), metavar="K",
+                   help=f"points of each range, 1 to {MAX_POINTS:,} (one for all)")
     w.add_argument("--link", action="store_true", help="move every --vary together along one axis")
     w.add_argument("--output", action="append", metavar="PATH", help="result path to tabulate (repeatable)")
     w.add_argument("--format", choices=("json", "csv"), default="json", help="json (default) or csv")
@@ -209,27 +300,15 @@ def _schema(args) -> dict:
     return cs.case_schema()
 
 
-def _whole(option: str, value, low: int, high: int) -> int | None:
-    if value is None:
-        return None
-    if value != int(value) or not low <= value <= high:
-        raise ValueError(f"{option}: must be a whole number in [{low:,}, {high:,}]; got {value:g}")
-    return int(value)
-
-
 def _reconstruct(args) -> dict:
-    from .case.blocks import MAX_STARTS
     from .reconstruct import reconstruct
-    starts = _whole("--starts", args.starts, 0, MAX_STARTS)
-    return cs.plain(reconstruct(read_case(args.case), starts).to_dict())
+    return cs.plain(reconstruct(read_case(args.case), args.starts).to_dict())
 
 
-def _montecarlo(args) -> dict:
-    from .case.blocks import MAX_SAMPLES
+def _montecarlo(args):
     from .montecarlo import run
-    n = _whole("--n", args.n, 1, MAX_SAMPLES)
-    seed = _whole("--seed", args.seed, 0, 2 ** 63 - 1)
-    return cs.plain(run(read_case(args.case), args.output, n=n, seed=seed, samples=args.samples).to_dict())
+    mc = run(read_case(args.case), args.output, n=args.n, seed=args.seed, samples=args.samples)
+    return Warned(cs.plain(mc.to_dict()), tuple(w.message for w in mc.warnings))
 
 
 def _sweep_command(args):
@@ -238,14 +317,14 @@ def _sweep_command(args):
 
 
 def _sweep(args, case):
-    from .sweep import MAX_POINTS, axis, sweep
+    from .sweep import axis, sweep
     paths, ranges, values = args.vary, list(args.range or []), list(args.values or [])
     if len(paths) > 2 and not args.link:
         raise ValueError(f"--vary: give one or two (two make a grid; --link moves more together); got {len(paths)}")
     if len(ranges) + len(values) != len(paths) or (values and ranges):
         raise ValueError("--range: give one --range LO HI (or one --values V ...) per --vary, all of one kind; "
                          f"got {len(paths)} --vary, {len(ranges)} --range, {len(values)} --values")
-    steps = [_whole("--steps", k, 1, MAX_POINTS) for k in (args.steps or [])]
+    steps = list(args.steps or [])
     if ranges and not steps:
         raise ValueError("--steps: required with --range (points of each range)")
     if len(steps) not in (0, 1, len(paths)):
@@ -272,15 +351,60 @@ def _report(args):
     pdf = report_pdf(read_case(args.case), date=args.date, paper=args.paper)
     if args.output == "-":
         return Raw(pdf)
-    try:
-        Path(args.output).write_bytes(pdf)
-    except OSError as exc:
-        raise ValueError(f"-o {args.output}: cannot write the PDF: {exc.strerror or exc}") from None
+    write_file(args.output, pdf, f"-o {args.output}: cannot write the PDF")
     return None
+
+
+def write_file(path: str, data: bytes, what: str) -> None:
+    """``data`` into the file ``path``, whole or not at all: a regular file (or a new one) is written beside
+    itself under a temporary name and renamed over ``path``, so that a full disk never leaves half a PDF
+    behind; a directory, a device or a pipe (/dev/full, /dev/stdout) is opened as it is, and says why it
+    cannot be written. :class:`OutputError` (exit status 1) with ``what`` and the reason if it cannot be."""
+    target = Path(path)
+    try:
+        try:
+            regular = not target.exists() or target.is_file()
+        except OSError:
+            regular = False
+        if regular:
+            try:
+                _replace(target, data)
+                return
+            except PermissionError:        # a directory we may not add to, a file we may still overwrite
+                pass
+        with open(target, "wb") as out:
+            out.write(data)
+    except OSError as exc:
+        raise OutputError(f"{what}: {exc.strerror or exc}") from None
+
+
+def _replace(target: Path, data: bytes) -> None:
+    tmp = target.with_name(f".{target.name}.{os.getpid()}.part")
+    try:
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)       # the umask applies, as for open()
+        with os.fdopen(fd, "wb") as out:
+            out.write(data)
+            out.flush()
+            os.fsync(out.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        try:
+            tmp.unlink()
+        except OSError:
+            pass
+        raise
 
 
 class Raw(bytes):
     """A command's output written as it is (CSV text, a PDF), not as JSON."""
+
+
+class Warned:
+    """A command's output (``body``, written as any other) with warnings: one line each on standard error
+    ("crashcalc: warning: ..."), after the output is written; the exit status stays 0."""
+
+    def __init__(self, body, warnings: tuple[str, ...]):
+        self.body, self.warnings = body, warnings
 
 
 #: Every command: its name -> a function of the parsed arguments returning the JSON-ready result (or
@@ -302,6 +426,8 @@ def main(argv=None) -> int:
             return _run(argv)
         except _OutputError as exc:
             _quiet_stdout()
+            return _fail(str(exc), 1)
+        except OutputError as exc:        # a file named by an option (-o, --samples) could not be written
             return _fail(str(exc), 1)
         except _UsageError as exc:
             return _fail(str(exc), 2)
@@ -326,8 +452,12 @@ def _run(argv) -> int:
     if args.command is None:
         raise _UsageError("choose a command: " + ", ".join(c for c in COMMANDS) + " (see --help)")
     out = COMMANDS[args.command](args)
+    warned = out.warnings if isinstance(out, Warned) else ()
+    out = out.body if isinstance(out, Warned) else out
     if out is not None:
         _write(out, getattr(args, "indent", 2))
+    for text in warned:
+        _say("warning", text)
     return 0
 
 
@@ -387,11 +517,17 @@ def _quiet_stdout() -> None:
 
 
 def _fail(message: str, status: int) -> int:
+    _say("error", message)
+    return status
+
+
+def _say(kind: str, message: str) -> None:
+    """One line on stderr, "crashcalc: error: ..." or "crashcalc: warning: ...", cut at
+    :data:`MAX_MESSAGE_CHARS`."""
     line = " ".join(str(message).split())
     if len(line) > MAX_MESSAGE_CHARS:
         line = line[:MAX_MESSAGE_CHARS - 1] + "…"
     try:
-        print(f"crashcalc: error: {line}", file=sys.stderr, flush=True)
+        print(f"crashcalc: {kind}: {line}", file=sys.stderr, flush=True)
     except Exception:                # no stderr to write to: the status says it
         pass
-    return status

@@ -52,6 +52,12 @@ gives, for every check that fired, the share of samples it flagged
 the share refused or flagged by a check that means the inputs are not
 physical (:data:`NON_PHYSICAL`). Flagged samples stay in the statistics: a
 COLM run of e over drag factors should show the negative e it produces.
+A run in which no sample, or fewer than half (:data:`LOW_VALID_SHARE`), is
+valid, or an output has no finite value, carries a :class:`RunWarning`
+(``warnings``) with the share concerned and what removed most samples: a
+hard rule of the worksheet, found by running the first
+:data:`DIAGNOSED_SAMPLES` refused samples alone, or for a reconstruction
+``not_converged`` (counted) -- so that null statistics are never silent.
 
 Sensitivity
 -----------
@@ -87,13 +93,13 @@ from . import case as cs
 from .case.blocks import MAX_SAMPLES, distribution_params, input_field
 from .case.model import Case, prepare_case
 from .case.paths import result_field, result_getter, with_value
-from .checks import warning_codes
+from .checks import CollisionError, warning_codes
 from .planar import pim
 from .pointmass import colm, impact
 from .reconstruct import (LADDER, MC_FTOL, MC_XTOL, Problem, block_unknowns, evidence_rows, levenberg_marquardt,
                           reconstruct)
 from .units import display_factor
-from .validation import InputError
+from .validation import InputError, OutputError
 
 PERCENTILES = (2.5, 5.0, 50.0, 95.0, 97.5)
 PERCENTILE_KEYS = ("p2_5", "p5", "p50", "p95", "p97_5")
@@ -115,6 +121,25 @@ DEFAULT_OUTPUTS = {
     "compare": ("colm.impact_speed.0", "colm.impact_speed.1", "pim.delta_v.0", "pim.delta_v.1",
                 "pim.yaw_rate.0", "pim.yaw_rate.1"),
 }
+#: A run whose share of valid samples is below this warns (``low_valid_share``): its statistics describe the
+#: samples the worksheet accepted, fewer than half of those drawn -- a distribution conditional on the case
+#: being a collision, not the distribution of the inputs' consequences.
+LOW_VALID_SHARE = 0.5
+#: Refused samples examined one by one, each alone, for the rule that refused it (the main reason of a
+#: warning): the first refused ones of the run, a random subset of them.
+DIAGNOSED_SAMPLES = 64
+#: The warnings of a run (not of one sample: the checks of the worksheets are counted in ``checks``): code ->
+#: title. ``no_valid_sample``: every sample refused, every statistic null; ``low_valid_share``: fewer than
+#: :data:`LOW_VALID_SHARE` of the samples valid; ``no_value``: an output with no finite value in any valid
+#: sample (its statistics null).
+RUN_WARNINGS = {
+    "no_valid_sample": "No valid sample",
+    "low_valid_share": "Few valid samples",
+    "no_value": "Output without a value",
+}
+#: What removes a sample besides a worksheet's hard rules (crashcalc.checks.CHECKS, kind "error"): code -> title.
+REMOVALS = {"not_converged": "Reconstruction not converged",
+            "refused": "Refused by the worksheet at the solved unknowns"}
 _WORKSHEETS = {"pim": pim, "colm": colm, "point_mass": impact}
 _TINY = 2.0 ** -54
 
@@ -400,7 +425,11 @@ def spearman(inputs: np.ndarray, outputs: np.ndarray, valid: np.ndarray) -> np.n
 # ---------------------------------------------------------------- export --
 
 class _Writer:
-    """Samples written chunk by chunk: CSV (header once, full precision) or Parquet (one row group each)."""
+    """Samples written chunk by chunk: CSV (header once, full precision) or Parquet (one row group each).
+
+    A name that does not end in .csv or .parquet is an :class:`InputError` (a bad option); a file that
+    cannot be written (a directory, no permission, a full disk) is an :class:`OutputError`: the samples
+    written until then stay in the file, which is then incomplete."""
 
     def __init__(self, path, columns: list[str]):
         self.path = Path(path)
@@ -408,28 +437,46 @@ class _Writer:
         if suffix not in (".csv", ".parquet"):
             raise InputError(str(path), "must be a file name ending in .csv or .parquet", source="samples")
         self.format, self.columns, self.writer, self.first = suffix[1:], columns, None, True
-        try:
+        with self._writing():
             self.path.open("w").close()
-        except OSError as exc:
-            raise InputError(str(path), f"cannot be written: {exc.strerror}", source="samples") from None
+
+    def _writing(self):
+        return _OutputGuard(self.path)
 
     def write(self, table: dict[str, np.ndarray]) -> None:
-        if self.format == "csv":
-            import pandas as pd
-            pd.DataFrame(table, columns=self.columns).to_csv(self.path, mode="a", header=self.first, index=False,
-                                                             float_format="%.17g")
-        else:
-            import pyarrow as pa
-            import pyarrow.parquet as pq
-            tab = pa.table({c: table[c] for c in self.columns})
-            if self.writer is None:
-                self.writer = pq.ParquetWriter(self.path, tab.schema)
-            self.writer.write_table(tab)
+        with self._writing():
+            if self.format == "csv":
+                import pandas as pd
+                pd.DataFrame(table, columns=self.columns).to_csv(self.path, mode="a", header=self.first,
+                                                                 index=False, float_format="%.17g")
+            else:
+                import pyarrow as pa
+                import pyarrow.parquet as pq
+                tab = pa.table({c: table[c] for c in self.columns})
+                if self.writer is None:
+                    self.writer = pq.ParquetWriter(self.path, tab.schema)
+                self.writer.write_table(tab)
         self.first = False
 
     def close(self) -> None:
         if self.writer is not None:
-            self.writer.close()
+            with self._writing():
+                self.writer.close()
+
+
+class _OutputGuard:
+    """Turns an OSError while the samples file is written into an :class:`OutputError` naming the file."""
+
+    def __init__(self, path: Path):
+        self.path = path
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, exc, tb):
+        if exc is not None and isinstance(exc, OSError) and not isinstance(exc, OutputError):
+            raise OutputError(f"samples file {self.path}: cannot be written: {exc.strerror or exc}") from None
+        return False
 
 
 # ---------------------------------------------------------------- evaluation --
@@ -508,6 +555,22 @@ class Forward:
             yield Chunk(cases.start, last["inputs"], np.stack(cols, axis=1), out["valid"], flags)
 
 
+    def diagnose(self, inputs: dict[str, float]) -> tuple[str, str] | None:
+        """Why the worksheet refuses one sample (its inputs by path): the hard rule's code and message, the
+        sample run alone with ``invalid="raise"``; None if it is not refused alone."""
+        trial = self.case
+        for p, v in inputs.items():
+            trial = with_value(trial, p, v)
+        try:
+            with np.errstate(all="ignore"):
+                cs.run(prepare_case(trial))
+        except CollisionError as exc:
+            return exc.code, exc.reason
+        except InputError as exc:               # a rule of the case its sampled values break
+            return "invalid_input", str(exc)
+        return None
+
+
 class Reconstructing:
     """Samples of a reconstruction case: each re-solved by batched Levenberg-Marquardt."""
 
@@ -553,8 +616,55 @@ class Reconstructing:
                 table.update({f"evidence:{r.label}": obs[:, j] for j, r in enumerate(self.rows)})
             yield Chunk(start, table, np.stack(cols, axis=1), valid, flags)
 
+    def diagnose(self, inputs: dict[str, float]) -> None:
+        """A reconstruction's refused samples are not re-solved one by one: their reason is the count of
+        ``not_converged`` against ``refused``."""
+        return None
+
 
 # ---------------------------------------------------------------- result --
+
+@dataclass(frozen=True)
+class RunWarning:
+    """A warning about a whole run (:data:`RUN_WARNINGS`): its statistics are null or rest on few samples.
+
+    Attributes
+    ----------
+    code : str
+        ``no_valid_sample``, ``low_valid_share`` or ``no_value``.
+    message : str
+        One line for a person: what happened, how many samples, the main reason.
+    share : float
+        Share of the samples it concerns: refused ones (``no_valid_sample``, ``low_valid_share``), or the
+        valid ones without a finite value of ``output`` (``no_value``) [-].
+    reason : str or None
+        What removed most of those samples: a hard rule of the worksheet (a code of
+        :data:`crashcalc.checks.CHECKS` of kind "error", such as ``not_closing``), ``not_converged`` or
+        ``refused`` (:data:`REMOVALS`), ``invalid_input``; None for ``no_value``.
+    reason_share : float or None
+        Share of the removed samples that reason removed [-]: counted for ``not_converged`` and
+        ``refused``, estimated from the first :data:`DIAGNOSED_SAMPLES` refused samples for a hard rule.
+    examined : int
+        Refused samples examined one by one for their reason (0 when counted).
+    output : str or None
+        The output of a ``no_value`` warning.
+    """
+
+    code: str
+    message: str
+    share: float
+    reason: str | None = None
+    reason_share: float | None = None
+    examined: int = 0
+    output: str | None = None
+
+    def to_dict(self) -> dict:
+        out = {"code": self.code, "message": self.message, "share": self.share, "reason": self.reason,
+               "reason_share": self.reason_share, "examined": self.examined}
+        if self.output is not None:
+            out["output"] = self.output
+        return out
+
 
 @dataclass(frozen=True)
 class MonteCarlo:
@@ -564,6 +674,9 @@ class MonteCarlo:
     ``sd``, ``p2_5`` ... ``p97_5``, ``min``, ``max``, ``histogram`` with
     ``edges`` and ``counts``), ``sensitivity`` each output to its inputs
     ranked by the magnitude of their Spearman rank correlation.
+    ``warnings`` (:class:`RunWarning`) say when the statistics are null or
+    rest on few samples: every sample refused, fewer than half valid, an
+    output without a finite value.
     """
 
     n: int
@@ -580,11 +693,13 @@ class MonteCarlo:
     passes: int
     samples: str | None = None
     nominal: dict | None = field(default=None, repr=False)
+    warnings: tuple[RunWarning, ...] = ()
 
     def to_dict(self) -> dict:
         out = {"n": self.n, "seed": self.seed, "sampling": self.sampling, "kind": self.kind,
                "inputs": list(self.inputs), "valid_share": self.valid_share,
-               "nonphysical_share": self.nonphysical_share, "checks": self.checks, "outputs": self.outputs,
+               "nonphysical_share": self.nonphysical_share, "checks": self.checks,
+               "warnings": [w.to_dict() for w in self.warnings], "outputs": self.outputs,
                "sensitivity": self.sensitivity, "sensitivity_method": "spearman",
                "sensitivity_samples": self.sensitivity_samples, "passes": self.passes}
         if self.samples is not None:
@@ -595,17 +710,13 @@ class MonteCarlo:
 
 
 def _size(block, n, seed):
-    from .case.blocks import DEFAULT_SAMPLES
+    from .case.blocks import DEFAULT_SAMPLES, MAX_SEED, whole
     n = block.n if n is None else n
     seed = block.seed if seed is None else seed
     n = DEFAULT_SAMPLES if n is None else n
     seed = 0 if seed is None else seed
-    if isinstance(n, bool) or not isinstance(n, (int, float, np.integer)) or n != int(n) or not 1 <= n <= MAX_SAMPLES:
-        raise InputError("n", f"must be a whole number in [1, {MAX_SAMPLES:,}]; got {n!r}", source="n")
-    if isinstance(seed, bool) or not isinstance(seed, (int, float, np.integer)) or seed != int(seed) \
-            or not 0 <= seed < 2 ** 63:
-        raise InputError("seed", f"must be a whole number in [0, 2^63); got {seed!r}", source="seed")
-    return int(n), int(seed)
+    return (whole("n", n, 1, MAX_SAMPLES, source="n"),
+            whole("seed", seed, 0, MAX_SEED, "2^63 - 1", source="seed"))
 
 
 def plan(case: dict, outputs=None):
@@ -661,7 +772,11 @@ def run(case: dict, outputs=None, *, n: int | None = None, seed: int | None = No
     ------
     InputError
         Naming the field: a bad case or block, ``n`` (``source="n"``), ``seed``,
-        an output (``source="output"``) or the samples file.
+        an output (``source="output"``) or the samples file's name (not .csv
+        or .parquet).
+    OutputError
+        The samples file cannot be written (a directory, no permission, a full
+        disk); what was written until then stays in it.
 
     Examples
     --------
@@ -687,6 +802,7 @@ def run(case: dict, outputs=None, *, n: int | None = None, seed: int | None = No
     sens_ok = np.zeros(s_cap, dtype=bool)
     counts: dict[str, int] = {}
     n_valid = n_nonphys = 0
+    refused_first: list[tuple[int, dict[str, float]]] = []     # (sample, inputs) of the first refused ones
     writer = None
     passes = 1 if keep else 2
     total = n * passes
@@ -714,6 +830,10 @@ def run(case: dict, outputs=None, *, n: int | None = None, seed: int | None = No
                 "not_converged", np.zeros(c, bool))))
             n_valid += int(np.count_nonzero(valid))
             n_nonphys += int(np.count_nonzero(bad))
+            if len(refused_first) < DIAGNOSED_SAMPLES and refused.any():
+                for j in np.flatnonzero(refused)[:DIAGNOSED_SAMPLES - len(refused_first)]:
+                    refused_first.append((ch.start + int(j), {p: float(np.broadcast_to(ch.inputs[p], (c,))[j])
+                                                             for p in evaluator.sampled.paths}))
             for j, st in enumerate(stats):
                 col = ch.outputs[:, j]
                 st.add(col[valid & np.isfinite(col)])
@@ -755,7 +875,83 @@ def run(case: dict, outputs=None, *, n: int | None = None, seed: int | None = No
     if nominal is not None:
         nominal.pop("case", None)
         nominal.pop("result", None)
+    results = {o: st.result() for o, st in zip(outs, stats)}
+    found = run_warnings(n, n_valid, counts, results, [(k, evaluator.diagnose(x)) for k, x in refused_first])
     return MonteCarlo(n, seed, sampling, "reconstruction" if isinstance(evaluator, Reconstructing) else "forward",
-                      tuple(evaluator.input_names), n_valid / n, n_nonphys / n, checks,
-                      {o: st.result() for o, st in zip(outs, stats)}, sensitivity, int(np.count_nonzero(sens_ok)),
-                      passes, None if samples is None else str(samples), nominal)
+                      tuple(evaluator.input_names), n_valid / n, n_nonphys / n, checks, results, sensitivity,
+                      int(np.count_nonzero(sens_ok)), passes, None if samples is None else str(samples), nominal,
+                      found)
+
+
+def run_warnings(n: int, n_valid: int, counts: dict[str, int], outputs: dict[str, dict],
+                 diagnosed: list[tuple[int, tuple[str, str] | None]]) -> tuple[RunWarning, ...]:
+    """The warnings of a run of ``n`` samples, ``n_valid`` of them valid (:class:`RunWarning`).
+
+    ``counts`` are the run's counts by code (``refused``, ``not_converged``, the checks), ``outputs`` the
+    statistics of each output, ``diagnosed`` the first refused samples with the reason each was refused
+    alone (:meth:`Forward.diagnose`; None where not examined).
+    """
+    out = []
+    removed = n - n_valid
+    if removed and n_valid / n < LOW_VALID_SHARE:
+        reason, reason_share, examined, hits, example = _main_reason(removed, counts, diagnosed)
+        if reason is None:
+            why = "reason unknown"
+        elif examined:
+            why = f"main reason: {_title(reason)} ({reason}), in {hits:,} of the first {examined:,} refused samples"
+        else:
+            why = f"main reason: {_title(reason)} ({reason}), {_pct(reason_share)} of them"
+        if example:
+            why += f"; sample {example[0]:,}: {example[1].rstrip('.')}"
+        if n_valid == 0:
+            message = (f"No valid sample: all {n:,} samples were refused, so every statistic is null; {why}. "
+                       "Check the distributions against the case: the sampled inputs must give a collision.")
+            out.append(RunWarning("no_valid_sample", message, 1.0, reason, reason_share, examined))
+        else:
+            message = (f"Only {_pct(n_valid / n)} of the {n:,} samples are valid collisions ({removed:,} refused; "
+                       f"{why}): the statistics describe the valid samples only, a distribution conditional on "
+                       "the case being a collision.")
+            out.append(RunWarning("low_valid_share", message, removed / n, reason, reason_share, examined))
+    if n_valid:
+        for path, st in outputs.items():
+            if st["n"] == 0:
+                out.append(RunWarning(
+                    "no_value", f"{path} has no finite value in any of the {n_valid:,} valid samples (a ratio "
+                                "that is 0/0 for them, say): its statistics are null.", 1.0, output=path))
+    return tuple(out)
+
+
+def _main_reason(removed: int, counts: dict[str, int], diagnosed):
+    """What removed most samples: not converging (counted), or the hard rule most of the examined refused
+    samples broke: (code, its share of the removed samples, samples examined, how many of them it refused,
+    (sample, message) of the first it refused)."""
+    not_converged = counts.get("not_converged", 0)
+    refused = counts.get("refused", 0)
+    found = [(k, why) for k, why in diagnosed if why is not None]
+    tally: dict[str, int] = {}
+    for _, (code, _) in found:
+        tally[code] = tally.get(code, 0) + 1
+    shares = {"not_converged": not_converged / removed} if not_converged else {}
+    if found:
+        shares.update({code: refused / removed * k / len(found) for code, k in tally.items()})
+    elif refused:
+        shares["refused"] = refused / removed
+    if not shares:
+        return None, None, 0, 0, None
+    reason = max(shares, key=lambda c: (shares[c], c == "not_converged"))
+    example = next(((k, why[1]) for k, why in found if why[0] == reason), None)
+    examined = len(found) if reason in tally else 0
+    return reason, shares[reason], examined, tally.get(reason, 0), example
+
+
+def _title(code: str) -> str:
+    from .checks import CHECKS
+    if code in CHECKS:
+        return CHECKS[code].title
+    return REMOVALS.get(code, "Inputs that break a rule of the case" if code == "invalid_input" else code)
+
+
+def _pct(share: float) -> str:
+    """A share as a message gives it: "100 %", "37.5 %", "0.02 %"."""
+    pct = 100.0 * share
+    return f"{pct:.0f} %" if pct == round(pct) else f"{pct:.3g} %"

@@ -58,7 +58,8 @@ from scipy.stats import chi2 as chi2_dist
 from scipy.stats import qmc
 
 from . import case as cs
-from .case.blocks import DEFAULT_STARTS, evidence_path, input_field, travel_values, bounds_of, kind_path
+from .case.blocks import (DEFAULT_STARTS, MAX_STARTS, bounds_of, evidence_path, input_field, kind_path, travel_values,
+                          whole)
 from .case.model import Case, prepare_case
 from .case.paths import current_value, result_getter, with_value
 from .case.solve import run
@@ -678,8 +679,8 @@ def reconstruct(case: dict, spread: int | None = None) -> Reconstruction:
         in the field's unit) and evidence (result paths or kinds with value
         and sd in the result's unit; travels to rest).
     spread : int, optional
-        Spread starts besides the case's values [-]; default the block's
-        ``starts`` (4).
+        Spread starts besides the case's values, 0 to 32 [-]; default the
+        block's ``starts`` (4).
 
     Returns
     -------
@@ -691,7 +692,7 @@ def reconstruct(case: dict, spread: int | None = None) -> Reconstruction:
         (a ``ValueError``) naming the field: a bad case or block, no valid
         start, or evidence that does not fix the unknowns (fewer evidence
         values than unknowns, or a rank-deficient Jacobian), naming those
-        unknowns.
+        unknowns; ``spread`` not a whole number from 0 to 32 (``source="starts"``).
 
     Examples
     --------
@@ -703,14 +704,16 @@ def reconstruct(case: dict, spread: int | None = None) -> Reconstruction:
     >>> [round(u.value, 1) for u in out.unknowns[:2]], out.dof, out.determined.determined
     ([61.9, 73.1], 2, True)
     """
+    if spread is not None:
+        spread = whole("starts", spread, 0, MAX_STARTS, source="starts")
     raw, typed, problem = build(case)
     if problem.m < problem.k:
         r, J, valid, _ = problem.stencil(np.array([[[u.start for u in problem.unknowns]]]))
         det = determinedness(J[0, 0], [u.path for u in problem.unknowns]) if valid[0, 0] else \
             Determined(0, problem.k, math.inf, tuple(u.path for u in problem.unknowns))
         raise not_fixed_error(det, problem.m, problem.k)
-    n_spread = int(typed.reconstruct.starts if typed.reconstruct.starts is not None else DEFAULT_STARTS) \
-        if spread is None else int(spread)
+    n_spread = (typed.reconstruct.starts if typed.reconstruct.starts is not None else DEFAULT_STARTS) \
+        if spread is None else spread
     x, n_starts, calls = solve_problem(problem, n_spread)
     r, J, valid, vals = problem.stencil(x[None, None, :])
     if not valid[0, 0]:

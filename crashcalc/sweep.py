@@ -23,12 +23,12 @@ import numpy as np
 
 from . import batch
 from . import case as cs
-from .case.blocks import input_field
+from .case.blocks import input_field, whole
 from .case.model import prepare_case
 from .case.paths import result_getter, result_kind, with_value
 from .case.solve import run
 from .units import DISPLAY_SUFFIX, label
-from .validation import InputError, number
+from .validation import InputError, number, quote
 
 #: Most points of one sweep (a grid of 1000 x 1000).
 MAX_POINTS = 1_000_000
@@ -87,13 +87,14 @@ def axis(path: str, low: float | None = None, high: float | None = None, steps: 
             if arr.size < 1 or not np.all(np.isfinite(arr)):
                 raise InputError(name, "the values must be finite numbers (at least one)", source="vary")
             return arr
-        if steps is None or isinstance(steps, bool) or int(steps) != steps or not 1 <= steps <= MAX_POINTS:
-            raise InputError(name, f"--steps must be a whole number in [1, {MAX_POINTS:,}]; got {steps!r}",
-                             source="steps")
-        if lo is None or hi is None or not (math.isfinite(lo) and math.isfinite(hi)):
-            raise InputError(name, f"the range must be two finite numbers LO HI; got {lo!r} {hi!r}",
+        try:
+            n = whole("steps", steps, 1, MAX_POINTS)
+        except InputError as exc:
+            raise InputError(name, f"--steps {exc.message}", source="steps") from None
+        if not (_finite_number(lo) and _finite_number(hi)):
+            raise InputError(name, f"the range must be two finite numbers LO HI; got {quote(lo)} {quote(hi)}",
                              source="range")
-        return np.linspace(float(lo), float(hi), int(steps))
+        return np.linspace(float(lo), float(hi), n)
 
     paths, vals = [path], [one(low, high, values, path)]
     for p, spec_ in (link or {}).items():
@@ -107,6 +108,11 @@ def axis(path: str, low: float | None = None, high: float | None = None, steps: 
         paths.append(p)
         vals.append(v)
     return Axis(tuple(paths), tuple(vals))
+
+
+def _finite_number(x) -> bool:
+    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, (bool, np.bool_)) \
+        and math.isfinite(x)
 
 
 def along_side(start: tuple[float, float], stop: tuple[float, float], steps: int) -> tuple[np.ndarray, np.ndarray]:

@@ -65,6 +65,12 @@ class InputError(ValueError):
         return f"{label}: {self.message}" if label else str(self)
 
 
+class OutputError(OSError):
+    """A file the caller asked for could not be written (a full disk, a directory, no permission): not a bad
+    input, so the command line exits with status 1, not 2. The message names the file and the reason
+    (``samples.csv: cannot be written: No space left on device``)."""
+
+
 def _fmt(x: float) -> str:
     return f"{x:.6g}"
 

@@ -142,7 +142,7 @@ def kind_label(kind: str, system: str) -> str:
 def _default_text(value) -> str:
     if isinstance(value, bool):
         return str(value).lower()
-    if isinstance(value, float):
+    if isinstance(value, (int, float)):
         return f"{value:,g}"
     return f'"{value}"' if isinstance(value, str) else str(value)
 
@@ -170,7 +170,7 @@ def valid_text(f) -> str:
     elif f.kind == "records":
         out = f"a list of {_count_text(f)} objects (`{f.record.__name__}`, below)"
     else:
-        each = describe_range(**f.limits())
+        each = f.whole_text() if f.whole else describe_range(**f.limits())
         if f.lengths:
             n = [str(k) for k in f.lengths]
             out = f"{', '.join(n[:-1])} or {n[-1]} numbers, each {each}" if len(n) > 1 else f"{n[0]} numbers, each {each}"

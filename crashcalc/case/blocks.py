@@ -40,7 +40,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..validation import InputError, describe_range, number
+import numpy as np
+
+from ..validation import InputError, describe_range, number, quote
 from .schema import NONNEG, POS, spec
 
 #: Largest Monte Carlo sample (the issue's cap) and the default size.
@@ -88,8 +90,8 @@ class Evidence:
                                       "edr_delta_v.0, energy.loss)", label="Result")
     kind: str | None = spec("choice", "instead of result: " + ", ".join(EVIDENCE_KINDS), label="Kind",
                             choices=tuple(EVIDENCE_KINDS))
-    vehicle: float | None = spec("dimensionless", "vehicle index 0 or 1 (with a per-vehicle kind)", low=0.0,
-                                 high=1.0, label="Vehicle")
+    vehicle: float | None = spec("dimensionless", "vehicle index 0 or 1 (with a per-vehicle kind)", low=0,
+                                 high=1, whole=True, label="Vehicle")
     value: float | None = spec("dimensionless", "observed value, in the result's unit", required=True,
                                label="Value")
     sd: float | None = spec("dimensionless", "standard deviation of the observed value, in its unit",
@@ -100,8 +102,8 @@ class Evidence:
 class Travel:
     """A vehicle's travel from separation to rest: its separation speed (skid to stop) and direction."""
 
-    vehicle: float | None = spec("dimensionless", "vehicle index 0 or 1", low=0.0, high=1.0, required=True,
-                                 label="Vehicle")
+    vehicle: float | None = spec("dimensionless", "vehicle index 0 or 1", low=0, high=1, whole=True,
+                                 required=True, label="Vehicle")
     drag_factor: float | None = spec("dimensionless", "drag factor f from separation to rest", low=0.0,
                                      high=2.0, low_open=True, required=True, label="Drag factor f")
     drag_factor_sd: float | None = spec("dimensionless", "standard deviation of f", default=0.0,
@@ -131,8 +133,8 @@ class Reconstruct:
                                                  label="Evidence")
     travel: tuple[Travel, ...] | None = spec("records", "travels to rest", record=Travel, min_items=0,
                                              max_items=2, label="Travel to rest")
-    starts: float | None = spec("dimensionless", "spread starts besides the case's values", low=0.0,
-                                high=float(MAX_STARTS), default=float(DEFAULT_STARTS), label="Spread starts")
+    starts: float | None = spec("dimensionless", "spread starts besides the case's values", low=0,
+                                high=MAX_STARTS, whole=True, default=DEFAULT_STARTS, label="Spread starts")
 
 
 @dataclass(frozen=True)
@@ -159,10 +161,10 @@ class Uncertainty:
     inputs: tuple[Distribution, ...] | None = spec("records", "input distributions (a reconstruction may sample "
                                                                   "its evidence only)", record=Distribution,
                                                    min_items=0, label="Uncertain inputs")
-    n: float | None = spec("dimensionless", f"number of samples, a whole number from 1 to {MAX_SAMPLES:,}",
-                           default=float(DEFAULT_SAMPLES), label="Samples N")
-    seed: float | None = spec("dimensionless", "seed of the random generator, a whole number from 0 to 2^63 - 1 "
-                                               "(same seed, same samples)", default=0.0, label="Seed")
+    n: float | None = spec("dimensionless", "number of samples", low=1, high=MAX_SAMPLES, whole=True,
+                           default=DEFAULT_SAMPLES, label="Samples N")
+    seed: float | None = spec("dimensionless", "seed of the random generator (same seed, same samples)", low=0,
+                              high=MAX_SEED, high_text="2^63 - 1", whole=True, default=0, label="Seed")
     sampling: str | None = spec("choice", "random (default) or sobol (scrambled Sobol' points)", choices=SAMPLING,
                                 default="random", label="Sampling")
     sample_evidence: bool | None = spec("bool", "reconstruction cases: draw every evidence value from a normal "
@@ -172,13 +174,32 @@ class Uncertainty:
 
 # ------------------------------------------------------------------ rules --
 
-def whole(field: str, value: float, low: int | None = None, high: int | None = None, high_text: str = "") -> int:
-    """``value`` as an int; ``InputError`` if it is not a whole number (from ``low`` to ``high``)."""
+def whole(field: str, value, low: int | None = None, high: int | None = None, high_text: str = "",
+          source: str = "case") -> int:
+    """``value`` as an int; ``InputError`` naming ``field`` (and the range ``low`` to ``high``) if it is not a
+    whole number in it: a fraction, inf or NaN, a bool, not a number at all, or out of range. Nothing is
+    converted before it is judged, so that a huge or non-finite value is refused, not an OverflowError.
+
+    >>> whole("n", 1e3, 1, 10_000)
+    1000
+    >>> whole("n", float("inf"), 1, 10_000)
+    Traceback (most recent call last):
+    ...
+    crashcalc.validation.InputError: n: must be a whole number from 1 to 10,000; got inf
+    """
     span = f" from {low:,} to {high_text or f'{high:,}'}" if low is not None and high is not None else ""
-    if value != math.floor(value) or (low is not None and value < low) or (high is not None and value > high):
-        got = f"{int(value):,}" if value == math.floor(value) and abs(value) < 1e18 else f"{value:g}"
-        raise InputError(field, f"must be a whole number{span}; got {got}")
-    return int(value)
+    n = None
+    if isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)):
+        n = int(value)
+    elif isinstance(value, (float, np.floating)) and math.isfinite(value) and value == math.floor(value):
+        n = int(value)
+    if n is None or (low is not None and n < low) or (high is not None and n > high):
+        if n is not None:
+            got = f"{n:,}" if abs(n) < 10 ** 30 else f"an integer of about {int(n.bit_length() * 0.30103) + 1:,} digits"
+        else:
+            got = f"{value:g}" if isinstance(value, (float, np.floating)) else quote(value)
+        raise InputError(field, f"must be a whole number{span}; got {got}", source=source)
+    return n
 
 
 def input_field(case, path, where: str, source: str = "case"):
@@ -250,8 +271,6 @@ def _check_reconstruct(case, block: Reconstruct, errors: list) -> tuple[str, ...
     if not block.evidence and not block.travel:
         errors.append(InputError("reconstruct.evidence", "no evidence: give evidence items (result or kind, value, "
                                                          "sd) or travel to rest"))
-    if block.starts is not None:
-        _collect(errors, whole, "reconstruct.starts", block.starts)
     return tuple(seen)
 
 
@@ -378,10 +397,6 @@ def travel_values(case, tr: Travel, where: str) -> tuple[int, float, float, floa
 
 
 def _check_uncertainty(case, block: Uncertainty, unknowns: tuple[str, ...], errors: list) -> None:
-    if block.n is not None:
-        _collect(errors, whole, "uncertainty.n", block.n, 1, MAX_SAMPLES)
-    if block.seed is not None:
-        _collect(errors, whole, "uncertainty.seed", block.seed, 0, MAX_SEED, "2^63 - 1")
     samples_evidence = case.reconstruct is not None and block.sample_evidence is not False
     if not block.inputs and not samples_evidence:
         errors.append(InputError("uncertainty.inputs", "missing; give at least one input distribution (a "

@@ -47,6 +47,10 @@ class Field:
     A numeric field with ``lengths`` is a list of that many numbers (a crush
     profile of 2, 4 or 6 depths). ``mirror`` says how the value changes in SAE
     axes (:mod:`crashcalc.frames`): ``""``, ``"negate"`` or ``"second"``.
+    A ``whole`` field (a sample size, a seed, a vehicle index) takes whole
+    numbers from ``low`` to ``high`` (``high_text`` words a bound such as
+    2^63 - 1), checked before the value is used: a fraction, a non-finite
+    number and an integer of 400 digits are refused naming that range.
     """
 
     kind: str
@@ -68,14 +72,22 @@ class Field:
     required: bool = False          # in every case, whatever its method
     lengths: tuple[int, ...] = ()   # a list of numbers of one of these lengths
     mirror: str = ""                # in SAE axes: unchanged, negated, or its second component negated
+    whole: bool = False             # whole numbers only, from low to high (both given)
+    high_text: str = ""             # how a message words high, when not as digits ("2^63 - 1")
 
     @property
     def numeric(self) -> bool:
         return self.kind not in ("text", "bool", "choice", "record", "records")
 
     def range_text(self, system: str) -> str:
+        if self.whole:
+            return self.whole_text()
         unit = label(self.kind, system) if self.numeric and self.kind not in ("length^2",) else ""
         return describe_range(self.low, self.high, low_open=self.low_open, high_open=self.high_open, unit=unit)
+
+    def whole_text(self) -> str:
+        """The range of a whole field in words: "a whole number from 1 to 10,000,000"."""
+        return f"a whole number from {int(self.low):,} to {self.high_text or f'{int(self.high):,}'}"
 
     def limits(self) -> dict:
         """The bounds as keyword arguments of :func:`crashcalc.validation.number`."""
@@ -135,15 +147,36 @@ def _digits(v) -> str:
     return f"about {int(v.bit_length() * math.log10(2)) + 1:,}"
 
 
-def read_number(path: str, f: Field, v, system: str) -> float:
-    """A numeric field's value as float, checked against its range (``InputError`` naming ``path``)."""
+def read_number(path: str, f: Field, v, system: str) -> float | int:
+    """A numeric field's value as float (an int for a ``whole`` field: a seed keeps every digit), checked
+    against its range (``InputError`` naming ``path``)."""
     rng = f.range_text(system)
     if isinstance(v, HugeInteger) or (isinstance(v, int) and not isinstance(v, bool) and v.bit_length() > 1024):
-        raise InputError(path, f"must be a finite number ({rng}); got an integer of {_digits(v)} digits")
+        what = f"must be {rng}" if f.whole else f"must be a finite number ({rng})"
+        raise InputError(path, f"{what}; got an integer of {_digits(v)} digits")
     if not is_number(v):
         raise InputError(path, f"must be a number ({rng}); got {short(v)}")
+    if f.whole:
+        return read_whole(path, f, v)
     unit = label(f.kind, system) if f.kind != "length^2" else ""
     return float(number(path, v, unit=unit, **f.limits()))
+
+
+def read_whole(path: str, f: Field, v) -> int:
+    """The value of a ``whole`` field as int: a whole number from ``f.low`` to ``f.high`` (``InputError``
+    naming ``path`` and that range for a fraction, a non-finite number or a value out of range)."""
+    n = None
+    if isinstance(v, int) and not isinstance(v, bool):
+        n = v
+    elif isinstance(v, float) and math.isfinite(v) and v == math.floor(v):
+        n = int(v)
+    if n is None or not f.low <= n <= f.high:
+        if isinstance(v, float):
+            got = f"{v:g}"
+        else:
+            got = f"{n:,}" if n is not None and abs(n) < 10 ** 30 else f"an integer of {_digits(v)} digits"
+        raise InputError(path, f"must be {f.whole_text()}; got {got}")
+    return n
 
 
 def read_text(path: str, v) -> str:
@@ -275,7 +308,7 @@ def _object_schema(record: type, defs: dict, units: str) -> dict:
 
 
 def _number_schema(f: Field) -> dict:
-    out: dict[str, Any] = {"type": "number"}
+    out: dict[str, Any] = {"type": "integer" if f.whole else "number"}
     if f.low is not None:
         out["exclusiveMinimum" if f.low_open else "minimum"] = f.low
     if f.high is not None:

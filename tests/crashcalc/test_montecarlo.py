@@ -330,7 +330,7 @@ def test_a_sampled_unknown_is_refused():
 
 
 def test_run_options_are_checked():
-    with pytest.raises(ValueError, match=r"^n: must be a whole number in \[1, 10,000,000\]; got 0"):
+    with pytest.raises(ValueError, match=r"^n: must be a whole number from 1 to 10,000,000; got 0"):
         mc.run(COLM_MC, n=0)
     with pytest.raises(ValueError, match=r"^seed: must be a whole number"):
         mc.run(COLM_MC, seed=-3)

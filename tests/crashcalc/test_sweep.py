@@ -85,7 +85,7 @@ BAD = [
      "vehicles.0.drag_factor: 'vehicles.0.drag_factor' is not used by the pim method"),
     ("out of range", lambda: sweep(PIM2, axis("restitution", 0, 2, 3)),
      "restitution: the sweep leaves its valid range: must be in [0, 1]; got 2"),
-    ("no steps", lambda: axis("restitution", 0, 1, 0), "restitution: --steps must be a whole number in [1, "),
+    ("no steps", lambda: axis("restitution", 0, 1, 0), "restitution: --steps must be a whole number from 1 to 1,000,000; got 0"),
     ("too many points", lambda: sweep(PIM2, [axis("restitution", 0, 1, 2000), axis("crush_angle", 0, 1, 2000)]),
      "steps: the sweep has 4,000,000 points; at most 1,000,000"),
     ("linked lengths", lambda: axis("restitution", 0, 1, 3, link={"crush_angle": [1.0, 2.0]}),

@@ -516,9 +516,15 @@ def test_cli_report_bad_case_one_line_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith("crashcalc: error: vehicles.0.drag_factor: must be in (0, 2]") and err.count("\n") == 1
     assert not (tmp_path / "x.pdf").exists()
-    assert cli.main(["report", str(EXAMPLES / "colm_example1.json"), "-o", str(tmp_path / "no" / "x.pdf")]) == 2
+
+
+def test_cli_report_into_a_missing_folder_is_one_line_exit_1(tmp_path, capsys):
+    """The case and the options are good; the PDF cannot be written: status 1 (docs/cli.md), not 2."""
+    from crashcalc import cli
+
+    assert cli.main(["report", str(EXAMPLES / "colm_example1.json"), "-o", str(tmp_path / "no" / "x.pdf")]) == 1
     err = capsys.readouterr().err
-    assert err.startswith("crashcalc: error: -o ") and "cannot write the PDF" in err and err.count("\n") == 1
+    assert err == f"crashcalc: error: -o {tmp_path / 'no' / 'x.pdf'}: cannot write the PDF: No such file or directory\n"
 
 
 def test_crashcalc_and_the_report_never_import_streamlit():
