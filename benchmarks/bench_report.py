@@ -12,7 +12,9 @@ Measures, on this machine, how long one report takes (issue 10's target: at most
    them (the CLI's own start is included in the command's time, measured too).
 
 Cases: the article's examples (COLM Fig. 3, PIM Fig. 10, the compare case of Example 2) and the Compare
-page's "as entered" mode (COLM Example 1 continued beside PIM Example 2). Writes
+page's "as entered" mode (COLM Example 1 continued beside PIM Example 2); and issue 15's case of text too
+long to print: Example 2 with 20,000-character vehicle names and case name and 100,000 characters of notes
+(target: at most 5 s from the command line; it took 40 s before its text fields were cut). Writes
 ``benchmarks/results/report.json`` and prints markdown tables for benchmarks/README.md. Usage::
 
     .venv/bin/python benchmarks/bench_report.py              # about 2 minutes
@@ -40,13 +42,17 @@ CASES = {
     "Compare, Example 2 (compare case)": ("compare_example2", None),
     "Compare, as entered (Ex. 1 cont. + PIM Ex. 2)": ("colm_example1_continued", "pim_example2"),
 }
+#: Issue 15: a case whose text fields are far longer than a report prints (label -> the case, made by
+#: :func:`long_text_case`).
+LONG_TEXT = "PIM, Example 2 with 20,000-character names (issue 15)"
 DATE = "2025-01-31"
 COLD = """
 import json, sys, time
 t0 = time.perf_counter()
 from workbench import report
 t1 = time.perf_counter()
-load = lambda n: json.load(open(f"examples/{n}.json")) if n else None
+sys.path.insert(0, "benchmarks")
+from bench_report import load
 pdf = report.report_pdf(load(sys.argv[1]), load(sys.argv[2] or None), date="2025-01-31")
 t2 = time.perf_counter()
 print(json.dumps({"import_s": t1 - t0, "first_report_s": t2 - t1, "bytes": len(pdf)}))
@@ -54,7 +60,18 @@ print(json.dumps({"import_s": t1 - t0, "first_report_s": t2 - t1, "bytes": len(p
 
 
 def load(name: str | None):
+    if name == LONG_TEXT:
+        return long_text_case()
     return json.loads((ROOT / "examples" / f"{name}.json").read_text()) if name else None
+
+
+def long_text_case() -> dict:
+    case = json.loads((ROOT / "examples" / "pim_example2.json").read_text())
+    case["vehicles"][0]["name"] = "A" * 20_000
+    case["vehicles"][1]["name"] = "B" * 20_000
+    case["name"] = "N" * 20_000
+    case["notes"] = "x" * 100_000
+    return case
 
 
 def stats(times: list[float]) -> dict:
@@ -101,11 +118,15 @@ def cold(name: str, pim: str | None, runs: int) -> dict:
         done = subprocess.run([sys.executable, "-c", COLD, name, pim or ""], cwd=ROOT, capture_output=True,
                               text=True, check=True)
         out.append(json.loads(done.stdout))
-        t0 = time.perf_counter()
         if pim is None:
-            subprocess.run([sys.executable, "-m", "crashcalc", "report", f"examples/{name}.json", "-o", os.devnull,
-                            "--date", DATE], cwd=ROOT, check=True, capture_output=True)
-            cli.append(time.perf_counter() - t0)
+            import tempfile
+            with tempfile.TemporaryDirectory() as tmp:
+                path = Path(tmp) / "case.json"
+                path.write_text(json.dumps(load(name)))
+                t0 = time.perf_counter()
+                subprocess.run([sys.executable, "-m", "crashcalc", "report", str(path), "-o", os.devnull,
+                                "--date", DATE], cwd=ROOT, check=True, capture_output=True)
+                cli.append(time.perf_counter() - t0)
     res = {"import": stats([o["import_s"] for o in out]), "first_report": stats([o["first_report_s"] for o in out])}
     if cli:
         res["cli"] = stats(cli)
@@ -149,7 +170,7 @@ def main() -> None:
     args = p.parse_args()
     repeats, runs = (3, 1) if args.quick else (args.repeats, args.cold)
     results = {"machine": machine(), "repeats": repeats, "cold_runs": runs, "warm": {}, "cold": {}}
-    for label, (name, pim) in CASES.items():
+    for label, (name, pim) in {**CASES, LONG_TEXT: (LONG_TEXT, None)}.items():
         results["warm"][label] = warm(name, pim, repeats)
         results["cold"][label] = cold(name, pim, runs)
         print(f"{label}: {results['warm'][label]['total']['median_s'] * 1000:.0f} ms", file=sys.stderr)

@@ -31,6 +31,7 @@ import logging
 import os
 import re
 import subprocess
+import textwrap
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -292,7 +293,8 @@ def input_tables(solved: Solved) -> list[dict]:
         out.append(_table_data(f"{lead}Collision and impact", ["Quantity", "Value", "Unit", "Case field"],
                                _impact_rows(case, method, system), mono_last=True))
         names = vehicle_names(case)
-        out.append(_table_data(f"{lead}Vehicles", ["Quantity", *[breakable(n) for n in names], "Unit", "Case field"],
+        out.append(_table_data(f"{lead}Vehicles", ["Quantity", *[wrapped(n, COLUMN_CHARS) for n in names], "Unit",
+                                                   "Case field"],
                                _vehicle_rows(case, method, system), mono_last=True,
                                caption="Values as typed. A dash: not given for that vehicle."))
     return out
@@ -319,7 +321,7 @@ def results_table(table: Table) -> dict:
     shade = None
     if hasattr(table, "highlight"):
         shade = (table.highlight() != "").values.tolist()
-    columns = [breakable(str(c)) for c in frame.columns]
+    columns = [wrapped(str(c), COLUMN_CHARS) for c in frame.columns]
     return _table_data(table.title, columns, rows, shade, table.caption)
 
 
@@ -355,7 +357,8 @@ def svg_text(fig) -> str:
 
 def figures_of(solved: Solved) -> list[dict]:
     """Every diagram of the page as SVG (or, where one cannot be drawn, why: the rest of the report stays)."""
-    dims, names = dims_of(solved.case), vehicle_names(solved.case)
+    dims = dims_of(solved.case)
+    names = tuple(wrapped(n, LEGEND_CHARS) for n in vehicle_names(solved.case))
     out = []
     for title, kind, parts in FIGURES[solved.page]:
         entry = {"title": title, "svg": "", "width": 1.0, "error": "", "caption": ""}
@@ -572,6 +575,63 @@ def software_text(commit: str | None = None) -> str:
 LONG_WORD = 24
 _LONG = re.compile(r"\S{%d,}" % LONG_WORD)
 
+#: Longest text a report prints of each text field of a case [characters]; the rest is cut with a visible
+#: mark (:func:`cut`). A vehicle name heads table columns and labels the diagrams' legends, a case name
+#: titles the report; notes are prose of a few pages at most. Beyond these, a pasted file (a 20,000-character
+#: name) took Typst 40 s and made a PDF readers refuse.
+TEXT_LIMITS = {"name": 200, "notes": 20_000, "vehicle name": 60}
+#: Characters of the case name in the running header of each page (cut with an ellipsis).
+HEADER_NAME_CHARS = 70
+#: Longest line of a table's column header (a vehicle name) and of a vehicle name in a diagram's legend
+#: [characters]: a longer one is wrapped (:func:`wrapped`), so that the columns leave the quantities their
+#: room and a legend stays inside its figure.
+COLUMN_CHARS = 24
+LEGEND_CHARS = 32
+
+
+def cut(text: str, limit: int) -> str:
+    """``text`` at most ``limit`` characters long and its mark: the start of a longer text, an ellipsis and
+    how many characters were cut.
+
+    >>> cut("Veh 1 (eastbound)", 60)
+    'Veh 1 (eastbound)'
+    >>> cut("A" * 100, 10)
+    'AAAAAAAAAA… (cut: 90 characters)'
+    """
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit].rstrip()}\u2026 (cut: {len(text) - limit:,} characters)"
+
+
+def wrapped(text: str, width: int) -> str:
+    """``text`` in lines of at most ``width`` characters (at spaces, or inside a longer word), joined by line
+    breaks: a vehicle name heading a narrow table column or a diagram's legend entry. Short text is itself.
+
+    >>> wrapped("Veh 1 (eastbound)", 24), wrapped("A" * 30, 24)
+    ('Veh 1 (eastbound)', 'AAAAAAAAAAAAAAAAAAAAAAAA\\nAAAAAA')
+    """
+    text = plain_text(text)
+    if len(text) <= width:
+        return text
+    return "\n".join(textwrap.wrap(text, width, break_long_words=True, break_on_hyphens=False)) or text
+
+
+def printable_case(case):
+    """A copy of a raw case whose text fields (name, notes, the vehicles' names) are :func:`cut` to
+    :data:`TEXT_LIMITS`, as the report prints them; everything else is the case's own (``case`` itself when
+    nothing is cut, or when it is not a case at all: the validation then says why)."""
+    if not isinstance(case, dict):
+        return case
+    out = dict(case)
+    for key in ("name", "notes"):
+        if isinstance(case.get(key), str):
+            out[key] = cut(case[key], TEXT_LIMITS[key])
+    vehicles = case.get("vehicles")
+    if isinstance(vehicles, list):
+        out["vehicles"] = [dict(v, name=cut(v["name"], TEXT_LIMITS["vehicle name"]))
+                           if isinstance(v, dict) and isinstance(v.get("name"), str) else v for v in vehicles]
+    return out
+
 
 def plain_text(text) -> str:
     """Text from a case as the report prints it: control characters (not line breaks) become spaces."""
@@ -648,10 +708,11 @@ def _date(date) -> dt.date:
 
 def report_data(case: dict, pim_case: dict | None = None, *, date=None, paper: str = "a4",
                 commit: str | None = None) -> dict:
-    """Everything a report prints, as one JSON-ready document for the template (see :func:`report_pdf`)."""
+    """Everything a report prints, as one JSON-ready document for the template (see :func:`report_pdf`): the
+    case's text fields cut to :data:`TEXT_LIMITS` (:func:`printable_case`), long words made breakable."""
     if paper not in PAPERS:
         raise InputError("paper", f"must be one of {', '.join(PAPERS)}; got {str(paper)[:40]!r}")
-    solved = solve(case, pim_case)
+    solved = solve(printable_case(case), None if pim_case is None else printable_case(pim_case))
     day, system = _date(date), solved.system
     name = plain_text(solved.case.get("name") or "").strip() or "Unnamed case"
     software = software_text(commit)
@@ -659,7 +720,8 @@ def report_data(case: dict, pim_case: dict | None = None, *, date=None, paper: s
     facts = [[label, breakable(text) if label.endswith("case") or label == "Case" else text]
              for label, text in facts_of(solved, day.isoformat(), software)]
     return {
-        "title": TITLE, "name": name, "header_name": name if len(name) <= 70 else name[:69] + "\u2026",
+        "title": TITLE, "name": name,
+        "header_name": breakable(name if len(name) <= HEADER_NAME_CHARS else name[:HEADER_NAME_CHARS - 1] + "\u2026"),
         "sheet": sheet, "date": day.isoformat(), "date_parts": [day.year, day.month, day.day],
         "paper": PAPERS[paper], "software": software, "facts": facts,
         "notes": _notes(solved),

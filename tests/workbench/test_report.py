@@ -332,6 +332,79 @@ def test_report_breaks_long_words():
     assert report.plain_text("a\x00b\x1bc\r\nd") == "a b c\nd"
 
 
+# ------------------------------------------------------------------ text too long to print (issue 15) --
+
+def huge_text_case() -> dict:
+    """Issue 15: Example 2 with 20,000-character vehicle names (it took Typst 40 s and made a 1.4 MB PDF
+    pypdf could not read), a 20,000-character name and 100,000 characters of notes, none with a space."""
+    case = load("pim_example2")
+    case["vehicles"][0]["name"] = "W" * 20_000
+    case["vehicles"][1]["name"] = "Veh 2 " + "B" * 19_994
+    case["name"] = "Case " + "N" * 19_995
+    case["notes"] = "x" * 100_000
+    return case
+
+
+@functools.cache
+def huge_report() -> bytes:
+    return report.typeset(report.report_data(huge_text_case(), date=DATE, commit=COMMIT), strict=True)
+
+
+def test_report_cuts_every_long_text_field_with_a_visible_mark():
+    pages = pages_text(huge_report())                 # pypdf reads every page (it gave up on one before)
+    text = squeezed(" ".join(pages)).replace("\u200b", "")
+    limits = report.TEXT_LIMITS
+    for start, size, limit in (("W", 20_000, limits["vehicle name"]), ("Veh2" + "B" * 20, 20_000, limits["vehicle name"]),
+                               ("Case" + "N" * 20, 20_000, limits["name"]), ("x" * 40, 100_000, limits["notes"])):
+        assert start in text, start
+        assert f"(cut:{size - limit:,}characters)" in text, (start, size - limit)
+    assert "W" * (limits["vehicle name"] + 1) not in text and "x" * (limits["notes"] + 1) not in text
+    assert len(huge_report()) < 2 * len(built("pim_example2"))
+    assert len(pages) <= len(pages_text(built("pim_example2"))) + 12
+
+
+def test_a_long_unbroken_text_wraps_inside_the_right_margin():
+    """No line runs into the right margin: rendered pages are blank beyond the text width (2 cm margins),
+    whatever the case's names and notes."""
+    import typst
+    from PIL import Image
+
+    data = report.report_data(huge_text_case(), date=DATE, commit=COMMIT)
+    ppi = 36
+    pages = typst.compile(report.TEMPLATE.read_bytes(), format="png", ppi=ppi, font_paths=report._fonts(),
+                          ignore_system_fonts=True, sys_inputs={"data": json.dumps(data)},
+                          root=str(report.TEMPLATE.parent))
+    for k, png in enumerate(pages):
+        image = Image.open(io.BytesIO(png)).convert("L")
+        margin = int((2.0 - 0.1) / 2.54 * ppi)             # the right margin, less a rendering pixel
+        band = image.crop((image.width - margin, 0, image.width, image.height))
+        assert band.getextrema()[0] > 250, f"page {k + 1}: something is printed in the right margin"
+
+
+def test_report_cut_marks_what_it_cuts():
+    assert report.cut("Veh 1 (eastbound)", 60) == "Veh 1 (eastbound)"
+    assert report.cut("x" * 61, 60) == "x" * 60 + "\u2026 (cut: 1 characters)"
+    assert report.cut("a b " + "c" * 30, 4) == "a b\u2026 (cut: 30 characters)"          # no space before the mark
+    case = huge_text_case()
+    shown = report.printable_case(case)
+    assert shown["vehicles"][0]["name"].startswith("W" * 60 + "\u2026 (cut: 19,940 characters)")
+    assert shown["vehicles"][1]["mass"] == case["vehicles"][1]["mass"] and case["name"].startswith("Case NNN")
+    assert len(case["name"]) == 20_000                                               # the case itself is left
+    assert report.printable_case(load("pim_example2")) == load("pim_example2")      # short text is not cut
+    for odd in (None, [], {"vehicles": "x"}, {"vehicles": [None, {"name": 3}]}, {"name": 5}):
+        assert report.printable_case(odd) == odd                                   # validation says why
+
+
+def test_long_vehicle_names_wrap_in_the_table_headers_and_legends():
+    data = report.report_data(huge_text_case(), date=DATE, commit=COMMIT)
+    for table in data["inputs"] + data["tables"]:
+        assert all(len(line) <= report.COLUMN_CHARS for c in table["columns"] for line in c.split("\n")), table["title"]
+    assert report.wrapped("Veh 1 (eastbound)", 24) == "Veh 1 (eastbound)"
+    assert report.wrapped("2015 Ford F-150 SuperCrew, white", 24) == "2015 Ford F-150\nSuperCrew, white"
+    assert [len(x) for x in report.wrapped("A" * 60, 24).split("\n")] == [24, 24, 12]
+    assert data["header_name"].replace("\u200b", "") == "Case " + "N" * 64 + "\u2026"
+
+
 # ----------------------------------------------------------------- units, paper --
 
 @pytest.mark.parametrize("name", ["colm_example1_continued", "pim_example2", "compare_example1"])
