@@ -22,6 +22,14 @@ of a vector: y of x-y, t of n-t, lateral of forward-lateral).
 :mod:`crashcalc.frames` reads it to show results in SAE axes (y to the right,
 clockwise angles) without converting anything inside the mechanics.
 
+Results are read-only: every array a record holds is a read-only view
+(``writeable`` False; the caller's own input arrays keep their flags) and its
+``flags`` a :class:`ReadOnlyFlags` mapping, set when the record is built
+(:class:`Frozen`), so that a result shared between sessions (the workbench
+caches solutions across them) cannot be changed in place by one of them; an
+in-place write raises ``ValueError``. Derive a new array instead
+(``result.speed * 2``) or copy one (``result.speed.copy()``).
+
 An entry that has no value by design (the mass of a fixed object, the drag
 factor of a vehicle whose separation speed was entered directly) holds
 ``inf`` or NaN and is named in ``not_applicable`` of :func:`finite_outputs`;
@@ -82,8 +90,66 @@ def group(record: type):
     return dataclasses.field(metadata={"group": record})
 
 
+def read_only(value):
+    """``value`` as a record holds it: an array as a read-only view of itself (a new view, so that the array
+    given -- a caller's input, say -- keeps its own flags; an array already read-only as it is), anything
+    else unchanged (numpy scalars are immutable already).
+
+    >>> a = np.zeros(2)
+    >>> v = read_only(a)
+    >>> v.flags.writeable, a.flags.writeable
+    (False, True)
+    """
+    if isinstance(value, np.ndarray) and value.flags.writeable:
+        value = value.view()
+        value.flags.writeable = False
+    return value
+
+
+class ReadOnlyFlags(dict):
+    """A record's ``flags`` (check code -> mask): a dict that refuses changes (``TypeError``), its masks
+    read-only arrays. Pickles and copies as a dict does; ``{**flags, code: mask}`` makes a new, plain one."""
+
+    __slots__ = ()
+
+    def __init__(self, flags=()):
+        super().__init__((k, read_only(v)) for k, v in dict(flags).items())
+
+    def _refuse(self, *args, **kwargs):
+        raise TypeError("a result's flags are read-only: make a new mapping, {**result.flags, code: mask}")
+
+    __setitem__ = __delitem__ = clear = pop = popitem = setdefault = update = __ior__ = _refuse
+
+    def copy(self) -> dict:
+        return dict(self)
+
+    def __reduce__(self):
+        return ReadOnlyFlags, (dict(self),)
+
+
+class Frozen:
+    """What makes a result record read-only: its ``__post_init__`` replaces every array field by a read-only
+    view (:func:`read_only`) and ``flags`` by :class:`ReadOnlyFlags`, however the record is built (its
+    ``__init__``, ``dataclasses.replace``). :func:`crashcalc.scalar._record`, which builds records without
+    ``__init__``, gives them read-only arrays itself."""
+
+    def __post_init__(self):
+        for name in _field_names(type(self)):
+            v = self.__dict__[name]
+            if isinstance(v, np.ndarray):
+                if v.flags.writeable:
+                    object.__setattr__(self, name, read_only(v))
+            elif name == "flags" and type(v) is not ReadOnlyFlags:
+                object.__setattr__(self, name, ReadOnlyFlags(v))
+
+
+@lru_cache(maxsize=None)
+def _field_names(cls) -> tuple[str, ...]:
+    return tuple(f.name for f in fields(cls))
+
+
 @dataclass(frozen=True)
-class Impulse:
+class Impulse(Frozen):
     """Impulse on vehicle 1 (vehicle 2 receives the opposite) [impulse], direction [deg]."""
 
     x: np.ndarray = quantity("impulse", doc="P_x")
@@ -95,7 +161,7 @@ class Impulse:
 
 
 @dataclass(frozen=True)
-class Energy:
+class Energy(Frozen):
     """System kinetic energy [energy] and the loss as a percent of the initial.
 
     For the planar worksheet, ``normal`` and ``tangential`` split the loss into
@@ -122,7 +188,7 @@ class Energy:
 
 
 @dataclass(frozen=True)
-class LeverArms:
+class LeverArms(Frozen):
     """The lever arms d_a ... d_f of Appendix B [length] (see :func:`crashcalc.planar.lever_arms`)."""
 
     a: np.ndarray = quantity("length", mirror="negate")
@@ -133,8 +199,8 @@ class LeverArms:
     f: np.ndarray = quantity("length", mirror="negate")
 
 
-class _Record:
-    """Shared behaviour: dict conversion and warning codes."""
+class _Record(Frozen):
+    """Shared behaviour: read-only arrays (:class:`Frozen`), dict conversion and warning codes."""
 
     def to_dict(self) -> dict:
         """Nested dict of numpy values (lists come only at JSON time); flags left out."""

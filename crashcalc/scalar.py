@@ -34,7 +34,7 @@ import numpy as np
 
 from . import checks as ck
 from . import geometry
-from .results import COLMResult, Energy, Impulse, LeverArms, PIMResult
+from .results import COLMResult, Energy, Frozen, Impulse, LeverArms, PIMResult, ReadOnlyFlags
 from .units import quantity_in, speed_in, standard_gravity
 
 #: as crashcalc.pointmass.DIRECTION_UNDEFINED (imported from there at first use would cost a lookup per call)
@@ -52,17 +52,36 @@ _PIM_CODES = ("impulse_ratio_beyond_critical", "impulse_ratio_opposite", "energy
 def _record(cls, **values):
     """A frozen result record of ``values`` without its generated ``__init__`` (which only sets each field
     through ``object.__setattr__``, some 0.15 us a field): as many values as fields (each named, as the
-    property tests check by reading every field), and the class must have no ``__post_init__``."""
+    property tests check by reading every field). The class may have no ``__post_init__`` but
+    :class:`crashcalc.results.Frozen`'s, which this replaces: every array given must be read-only already
+    (a view of one read-only array, or a constant of :func:`_constant`; the tests walk every field), and
+    the flags are made a :class:`~crashcalc.results.ReadOnlyFlags`."""
     names = _FIELDS.get(cls)
     if names is None:
-        if hasattr(cls, "__post_init__"):
+        if getattr(cls, "__post_init__", Frozen.__post_init__) is not Frozen.__post_init__:
             raise TypeError(f"{cls.__name__} has a __post_init__: build it through its __init__")
         names = _FIELDS[cls] = frozenset(f.name for f in dataclasses.fields(cls))
     if len(values) != len(names):          # (a misspelt name is caught by the tests, which read every field)
         raise TypeError(f"{cls.__name__}: fields {sorted(names ^ values.keys())} missing or unknown")
+    flags = values.get("flags")
+    if flags is not None:
+        frozen = dict.__new__(ReadOnlyFlags)
+        dict.update(frozen, flags)         # the masks are numpy bools or read-only constants
+        values["flags"] = frozen
     obj = object.__new__(cls)
     obj.__dict__.update(values)
     return obj
+
+
+def _constant(value) -> np.ndarray:
+    """A read-only array a fast-path result may share with every other (``fixed``, a 0-d flag)."""
+    arr = np.array(value)
+    arr.flags.writeable = False
+    return arr
+
+
+_TRUE0, _FALSE0 = _constant(True), _constant(False)
+_FIXED = {False: _constant((False, False)), True: _constant((False, True))}
 
 
 _FIELDS: dict = {}
@@ -348,16 +367,18 @@ def _solve(heading, impact_distance, impact_angle, velocity, restitution, mass, 
             fwd1, lat1, fwd2, lat2, length, width), fired)
     else:
         warnings, flags = (), _NO_PIM_FLAGS.copy()
-    flags["undefined_value"] = np.array(undefined)
+    flags["undefined_value"] = _TRUE0 if undefined else _FALSE0
     if undefined:                   # as results.finite_outputs names it
         warnings += (ck.PhysicalWarning("undefined_value", f"direction is undefined (0/0) for this case: "
                                         f"{DIRECTION_UNDEFINED['direction']}. It is shown as n/a.", 1),)
-    # the pair and 2 x 2 fields as views of one array (one numpy call instead of 27; the views do not overlap)
+    # the pair and 2 x 2 fields as views of one array (one numpy call instead of 27; the views do not overlap),
+    # read-only as every result's arrays (crashcalc.results.Frozen)
     a = np.array((m1, m2, I1, I2, I1 / m1, math.nan if fixed2 else I2 / m2, h1, h2, d1, d2, phi1, phi2,   # 0-11
                   fwd1, lat1, fwd2, lat2, v_rn, v_rt, v1x, v1y, v2x, v2y, v1n, v1t, v2n, v2t, *c_init,    # 12-29
                   sp1, sp2, w1d, w2d, V1x, V1y, V2x, V2y, V1n, V1t, V2n, V2t, *c_final, Sp1, Sp2,         # 30-47
                   dir1, dir2, W1d, W2d, W1d - w1d, W2d - w2d, lo, hi, total - hi, total - lo,             # 48-57
                   dv1, dv2, pd1, pd2, edr1, edr2))                                                    # 58-63
+    a.flags.writeable = False
     f64, two = np.float64, (2, 2)
     return _record(
         PIMResult,
@@ -378,7 +399,7 @@ def _solve(heading, impact_distance, impact_angle, velocity, restitution, mass, 
                        tangential_pct=f64(tangential_pct), normal_range=a[54:56], tangential_range=a[56:58],
                        rotational_final=f64(rot_f)),
         delta_v=a[58:60], pdof=a[60:62], edr_delta_v=a[62:64],
-        crush_energy=None, energy_equivalent_speed=None, fixed=np.array((False, fixed2)),
+        crush_energy=None, energy_equivalent_speed=None, fixed=_FIXED[fixed2],
         available_friction=None if sliding is None else f64(value),
         sliding=None if sliding is None else np.bool_(sliding),
         valid=np.True_, warnings=warnings, flags=flags,
@@ -523,25 +544,30 @@ def _impact(velocity, restitution, mass, weight, impulse_ratio, impulse_ratio_pc
     if any(fired):
         warnings, flags = _impact_warnings(dict(mu=mu, mu_c=mu_c, loss=loss, t0=t0, v_rn=v_rn, v_rt=v_rt,
                                                 system=system, m1=m1, m2=m2, sp1=sp1, sp2=sp2), fired)
-    flags["undefined_value"] = np.array(undefined)
+    flags["undefined_value"] = _TRUE0 if undefined else _FALSE0
     if undefined:
         warnings += (ck.PhysicalWarning("undefined_value", f"direction is undefined (0/0) for this case: "
                                         f"{DIRECTION_UNDEFINED['direction']}. It is shown as n/a.", 1),)
-    f64, arr = np.float64, np.array
+    # the pair and 2 x 2 fields as views of one read-only array (as pim's)
+    a = np.array((m1, m2, h1, h2, v1x, v1y, v2x, v2y, v1n, v1t, v2n, v2t, sp1, sp2, v_rn, v_rt,        # 0-15
+                  V1x, V1y, V2x, V2y, V1n, V1t, V2n, V2t, Sp1, Sp2, dir1, dir2, dv1, dv2, pd1, pd2,    # 16-31
+                  edr1, edr2))                                                                        # 32-33
+    a.flags.writeable = False
+    f64, two = np.float64, (2, 2)
     return _record(
         PointMassImpactResult,
-        system=system, mass=arr([m1, m2]), crush_angle=f64(gam), heading=arr([h1, h2]),
-        initial_velocity=arr([[v1x, v1y], [v2x, v2y]]), initial_velocity_nt=arr([[v1n, v1t], [v2n, v2t]]),
-        initial_speed=arr([sp1, sp2]), closing_velocity=arr([v_rn, v_rt]), velocity_ratio=f64(r),
+        system=system, mass=a[0:2], crush_angle=f64(gam), heading=a[2:4],
+        initial_velocity=a[4:8].reshape(two), initial_velocity_nt=a[8:12].reshape(two),
+        initial_speed=a[12:14], closing_velocity=a[14:16], velocity_ratio=f64(r),
         reduced_mass=f64(mbar), restitution=f64(e), critical_impulse_ratio=f64(mu_c), impulse_ratio=f64(mu),
-        velocity=arr([[V1x, V1y], [V2x, V2y]]), velocity_nt=arr([[V1n, V1t], [V2n, V2t]]), speed=arr([Sp1, Sp2]),
-        direction=arr([dir1, dir2]),
+        velocity=a[16:20].reshape(two), velocity_nt=a[20:24].reshape(two), speed=a[24:26],
+        direction=a[26:28],
         impulse=_record(Impulse, x=f64(px), y=f64(py), n=f64(pn), t=f64(pt), magnitude=f64(pmag),
                         direction=f64(alpha)),
         energy=_record(Energy, initial=f64(t0), final=f64(t1), loss=f64(loss), loss_pct=f64(pct), loss_eq12=None,
                        normal=None, tangential=None, normal_pct=None, tangential_pct=None, normal_range=None,
                        tangential_range=None, rotational_final=None),
-        delta_v=arr([dv1, dv2]), pdof=arr([pd1, pd2]), edr_delta_v=arr([edr1, edr2]),
+        delta_v=a[28:30], pdof=a[30:32], edr_delta_v=a[32:34],
         valid=np.True_, warnings=warnings, flags=flags, not_applicable=(),
     )
 
@@ -731,17 +757,22 @@ def _colm(approach_angle, mass, weight, drag_factor, rest, rest_distance, depart
             v2=v2, rot1=rot1, rot2=rot2, gam_given=gam_given, m1=m1, m2=m2), fired)
     else:
         warnings, flags = (), dict.fromkeys(_COLM_CODES, np.False_)
-    flags["undefined_value"] = np.array(False)
+    flags["undefined_value"] = _FALSE0
     nd1, nd2 = f1 != f1, f2 != f2                      # a separation speed entered: no drag factor or travel
-    f64, arr = np.float64, np.array
+    # the pair and 2 x 2 fields as views of one read-only array (as pim's)
+    a = np.array((m1, m2, f1, f2, d1, d2, phi1, phi2, V1, V2, V1x, V1y, V2x, V2y, th1, th2,            # 0-15
+                  h1, h2, *mom, v1, v2, v1x, v1y, v2x, v2y, v1n, v1t, v2n, v2t, V1n, V1t,              # 16-31
+                  V2n, V2t, v_rn, v_rt, dv1, dv2, pd1, pd2, edr1, edr2))                              # 32-41
+    a.flags.writeable = False
+    f64, two = np.float64, (2, 2)
     return _record(
         COLMResult,
-        system=system, mass=arr([m1, m2]), gravity=f64(g), crush_angle=f64(gam), drag_factor=arr([f1, f2]),
-        travel_distance=arr([d1, d2]), departure_angle=arr([phi1, phi2]), separation_speed=arr([V1, V2]),
-        separation_velocity=arr([[V1x, V1y], [V2x, V2y]]), approach_angle=arr([th1, th2]), heading=arr([h1, h2]),
-        determinant=f64(det), momentum=arr(mom), impact_speed=arr([v1, v2]),
-        impact_velocity=arr([[v1x, v1y], [v2x, v2y]]), impact_velocity_nt=arr([[v1n, v1t], [v2n, v2t]]),
-        separation_velocity_nt=arr([[V1n, V1t], [V2n, V2t]]), closing_velocity=arr([v_rn, v_rt]),
+        system=system, mass=a[0:2], gravity=f64(g), crush_angle=f64(gam), drag_factor=a[2:4],
+        travel_distance=a[4:6], departure_angle=a[6:8], separation_speed=a[8:10],
+        separation_velocity=a[10:14].reshape(two), approach_angle=a[14:16], heading=a[16:18],
+        determinant=f64(det), momentum=a[18:20], impact_speed=a[20:22],
+        impact_velocity=a[22:26].reshape(two), impact_velocity_nt=a[26:30].reshape(two),
+        separation_velocity_nt=a[30:34].reshape(two), closing_velocity=a[34:36],
         restitution=f64(e), impulse_ratio=f64(mu), velocity_ratio=f64(r), reduced_mass=f64(mbar),
         critical_impulse_ratio=f64(mu_c),
         impulse=_record(Impulse, x=f64(px), y=f64(py), n=f64(pn), t=f64(pt), magnitude=f64(pmag),
@@ -749,8 +780,8 @@ def _colm(approach_angle, mass, weight, drag_factor, rest, rest_distance, depart
         energy=_record(Energy, initial=f64(t0), final=f64(t1), loss=f64(loss), loss_pct=f64(pct),
                        loss_eq12=f64(loss12), normal=None, tangential=None, normal_pct=None, tangential_pct=None,
                        normal_range=None, tangential_range=None, rotational_final=None),
-        delta_v=arr([dv1, dv2]), pdof=arr([pd1, pd2]), edr_delta_v=arr([edr1, edr2]),
-        fixed=arr([False, False]), valid=np.True_, warnings=warnings, flags=flags,
+        delta_v=a[36:38], pdof=a[38:40], edr_delta_v=a[40:42],
+        fixed=_FIXED[False], valid=np.True_, warnings=warnings, flags=flags,
         not_applicable=tuple(f"{name}.{k}" for name in ("drag_factor", "travel_distance")
                              for k, na in enumerate((nd1, nd2)) if na),
         crush_energy=None, energy_equivalent_speed=None,

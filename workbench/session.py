@@ -4,8 +4,10 @@ The workspace (:class:`workbench.workspace.Workspace`) is made on a session's
 first run, from the page address (a shared link) or the default example. A
 draft's solution (its checked case and, when valid, the worksheet result) is
 computed once per distinct case, whatever the session: :func:`solve` keeps it
-keyed on the case's canonical JSON. Results are frozen records, so sessions
-can share them. The results tables of a sheet (:func:`sheet_tables`, frozen
+keyed on the case's canonical JSON. Results are frozen records whose arrays
+are read-only (:class:`crashcalc.results.Frozen`: an in-place write raises
+``ValueError``), so sessions can share them: one session cannot change what
+another is shown. The results tables of a sheet (:func:`sheet_tables`, frozen
 :class:`workbench.sheets.Table` records) are kept the same way, on the same
 key: a rerun that leaves the case as it was, a return to the page, or another
 session on the same case shows them without building them again, and any

@@ -5,6 +5,9 @@ change of its case, and a page must always show the tables of the inputs on scre
 from __future__ import annotations
 
 import copy
+import json
+
+import pytest
 
 from crashcalc import case as cs
 from tests.app.helpers import case_of, layout, open_page, result_tables, run, shown, start, widget
@@ -90,3 +93,38 @@ def test_pim_page_tables_follow_an_edit_in_another_session_on_the_same_case():
     assert shown(first, expected_first, "energy.loss") == expected_text(expected_first, "energy.loss")
     assert shown(second, expected_second, "energy.loss") == expected_text(expected_second, "energy.loss")
     assert expected_text(expected_first, "energy.loss") != expected_text(expected_second, "energy.loss")
+
+
+def test_two_sessions_share_one_read_only_result(monkeypatch):
+    """Issue 15: the solutions are cached across sessions (st.cache_resource), so the result one session
+    gets is the object every other session on the same case gets: an in-place write by one of them must
+    be refused, not shown to the others."""
+    got = []
+    real = session._solve_json
+
+    def spy(text):
+        solution = real(text)
+        got.append((json.loads(text), solution))
+        return solution
+
+    monkeypatch.setattr(session, "_solve_json", spy)
+    first, second = start(), start()                     # two sessions, each on the default COLM example
+    speed = shown(first, layout(first, "colm"), "impact_speed.0")
+
+    def colm_solution(at):
+        case = case_of(at, "colm")
+        return next(sol for raw, sol in got if raw == case and sol.ok)
+
+    one, other = colm_solution(first), colm_solution(second)
+    assert one is other and one.result is other.result
+    result = one.result
+    for arr in (result.impact_speed, result.separation_velocity, result.energy.loss, result.impulse.magnitude):
+        assert not arr.flags.writeable
+    with pytest.raises(ValueError, match="read-only"):
+        result.impact_speed[0] = 0.0
+    with pytest.raises(ValueError, match="read-only"):
+        result.impact_speed *= 2
+    with pytest.raises(TypeError, match="read-only"):
+        result.flags["negative_restitution"] = True
+    run(second)                                           # the other session, rerun: still the true result
+    assert shown(second, layout(second, "colm"), "impact_speed.0") == speed
