@@ -20,12 +20,31 @@ import numpy as np
 #: sheets' two decimals (so a goal-seek result of -4e-5 is not flagged).
 RESTITUTION_TOLERANCE = 0.005
 
+#: Round-off: a quantity smaller in magnitude than ROUNDOFF times the scale it is computed from is zero up
+#: to the round-off of double precision (about 1e-16 per operation, grown by the cancellations of the
+#: equations: a struck vehicle at rest comes out of COLM's momentum balance at -1e-15 ft/s), and every
+#: check judges it as zero, in every path (the general worksheets, the scalar fast paths and the numba
+#: kernel read these constants). The scales: the closing speed against |v_rn| + |v_rt| + both speeds
+#: (CLOSING_EPS), an energy against the initial kinetic energy, a momentum across the line against both
+#: vehicles' momenta, an impact speed against both impact speeds, a squared speed over travel segments
+#: against 2 g d (f + |grade|) summed, and the impulse ratios (mu, mu_c, mu_0: numbers of order 1)
+#: against 1 (RATIO_ROUNDOFF).
+ROUNDOFF = 1e-9
+
 #: The vehicles close only if v_rn < -CLOSING_EPS x (|v_rn| + |v_rt| + both speeds): a closing
 #: speed at round-off level is not a collision.
-CLOSING_EPS = 1e-9
+CLOSING_EPS = ROUNDOFF
+
+#: An impulse ratio (mu, the critical mu_c or mu_0) smaller in magnitude than this is zero up to round-off:
+#: its sign means nothing. Where the critical ratio is (the approach has no tangential velocity at C, up to
+#: round-off: nothing slides, so there is nothing to exceed or oppose), the ratio checks are not judged
+#: (:func:`ratio_flags`); a mu this small neither exceeds nor opposes anything.
+RATIO_ROUNDOFF = ROUNDOFF
 
 #: Relative slack on comparisons with the critical impulse ratio.
 RATIO_TOLERANCE = 1e-6
+
+_ROUNDOFF_TEXT = f"{RATIO_ROUNDOFF:.0e}".replace("e-0", "e-")          # "1e-9", as the explanations print it
 
 #: COLM is flagged as ill-conditioned when 1/|sin(theta2 - theta1)| exceeds this.
 CONDITION_WARN = 2.0  # directions within 30 deg of parallel
@@ -109,10 +128,13 @@ CHECKS: dict[str, CheckInfo] = dict([
           "e > 1: the vehicles would part faster than they closed. Check the inputs."),
     _info("impulse_ratio_beyond_critical", "Impulse ratio beyond critical", "warning", "colm pim point_mass",
           "|μ| exceeds the critical ratio (μc, or μ0 at C): more tangential impulse than sliding at the contact "
-          "can supply, so the tangential relative velocity reverses."),
+          f"can supply, so the tangential relative velocity reverses. Not judged where the critical ratio is zero "
+          f"up to round-off (|μc| < {_ROUNDOFF_TEXT}: no tangential velocity at C before the impact, nothing "
+          "slides)."),
     _info("impulse_ratio_opposite", "Impulse ratio of the wrong sign", "warning", "colm pim point_mass",
           "μ has the opposite sign of the critical ratio: the tangential impulse would speed up sliding at the "
-          "contact instead of resisting it."),
+          f"contact instead of resisting it. Not judged where either ratio is zero up to round-off (below "
+          f"{_ROUNDOFF_TEXT}): its sign means nothing."),
     _info("energy_gained", "Energy gained", "warning", "colm pim point_mass",
           "The kinetic energy after impact exceeds that before: not physical."),
     _info("tangential_energy_gain", "Tangential energy gain", "warning", "pim",
@@ -128,7 +150,8 @@ CHECKS: dict[str, CheckInfo] = dict([
           f"1/|sin(θ2 − θ1)|, flagged above {CONDITION_WARN:g} (within 30° of parallel)."),
     _info("reversed_approach", "Reversed approach", "warning", "colm",
           "A computed impact speed is negative: the momentum balance needs that vehicle moving opposite to its "
-          "stated approach direction. Check the approach angles and the rest positions."),
+          "stated approach direction. Check the approach angles and the rest positions. A speed that is zero "
+          "up to round-off (a struck vehicle at rest) is not negative."),
     _info("significant_rotation", "Significant rotation", "warning", "colm pim",
           f"COLM: a vehicle turns more than {ROTATION_WARN_DEG:g}° from separation to rest. PIM: more than "
           f"{100 * ROTATION_ENERGY_SHARE:g} % of the kinetic energy after impact is yaw. COLM ignores rotation "
@@ -287,6 +310,17 @@ def fmt(x: float, spec: str = ".3f") -> str:
     return format(x, spec) if math.isfinite(x) and abs(x) < 1e9 else f"{x:.4g}"
 
 
+def fmt_ratio(x: float) -> str:
+    """An impulse ratio for a message: three decimals, or two significant digits where three decimals would
+    show a ratio that is not zero as 0.000.
+
+    >>> fmt_ratio(0.0159), fmt_ratio(1.7e-05), fmt_ratio(0.0)
+    ('0.016', '1.7e-05', '0.000')
+    """
+    x = float(x)
+    return f"{x:.2g}" if x != 0 and abs(x) < 0.0005 else fmt(x)
+
+
 def overflowed(*arrays) -> np.ndarray:
     """True where any of ``arrays`` is not finite: the inputs overflowed before a rule could be judged."""
     out = np.zeros((), dtype=bool)
@@ -298,6 +332,27 @@ def overflowed(*arrays) -> np.ndarray:
 def overflow_message(what: str) -> Callable[[tuple], str]:
     return lambda i: (f"{what} is not a finite number for these inputs: they overflow double precision. Check "
                       "the magnitudes and units of the masses, inertias, distances, speeds and yaw rates.")
+
+
+def ratio_flags(mu, mu_c):
+    """The masks of the two impulse ratio checks, ``(beyond, opposite)``: the one rule every path applies
+    (the general worksheets through this function, :mod:`crashcalc.scalar` and :mod:`crashcalc.kernels`
+    on floats, with the same constants).
+
+    ``beyond``: |mu| > |mu_c| (1 + :data:`RATIO_TOLERANCE`) + :data:`RATIO_ROUNDOFF`, where mu_c is not
+    zero up to round-off and mu does not oppose it; ``opposite``: mu and mu_c of opposite signs, neither
+    zero up to round-off.
+
+    >>> [bool(m) for m in ratio_flags(0.5, 0.3)], [bool(m) for m in ratio_flags(-0.2, 0.3)]
+    ([True, False], [False, True])
+    >>> [bool(m) for m in ratio_flags(0.016, 0.0)], [bool(m) for m in ratio_flags(0.016, -1e-17)]
+    ([False, False], [False, False])
+    """
+    a_mu, a_c = np.abs(mu), np.abs(mu_c)
+    judged = a_c >= RATIO_ROUNDOFF
+    opposite = judged & (np.sign(mu) * np.sign(mu_c) < 0) & (a_mu >= RATIO_ROUNDOFF)
+    beyond = judged & (a_mu > a_c * (1 + RATIO_TOLERANCE) + RATIO_ROUNDOFF) & ~opposite
+    return beyond, opposite
 
 
 def not_closing(v_rn, v_rt, *speeds):

@@ -106,14 +106,15 @@ def _sign(x):
 def _loop(x, kind, consts, want, out, flags, status):
     """``x``: (23, k) inputs (m1, m2, I1, I2, h1, h2, d1, d2, phi1, phi2, v1x, v1y, v2x, v2y, w1d, w2d,
     gamma, e, ratio value, L1, W1, L2, W2: NaN where a vehicle's outline is not checked); ``kind``: 0 mu as % of mu0, 1 mu, 2 available friction; ``consts``:
-    (closing eps, ratio tolerance, low-speed limit, rotation share, top speed, lightest, heaviest mass).
+    (closing eps, ratio tolerance, low-speed limit, rotation share, top speed, lightest, heaviest mass, the
+    outline's outside and inside shares, round-off: crashcalc.checks).
     Writes the wanted slots of ``out`` (28, k), ``flags`` (10, k) and ``status`` (k): 0 accepted, 1 a hard
     rule refuses the case, 2 the worksheet must judge it (an output not finite, or undefined)."""
     deg = math.pi / 180.0
     rad = 180.0 / math.pi
     eps, tol, low, share, vmax, mlo, mhi = consts[0], consts[1], consts[2], consts[3], consts[4], consts[5], \
         consts[6]
-    out_share, in_share = consts[7], consts[8]
+    out_share, in_share, roundoff = consts[7], consts[8], consts[9]
     nan = math.nan
     for i in range(x.shape[1]):
         m1, m2, I1, I2 = x[0, i], x[1, i], x[2, i], x[3, i]
@@ -139,12 +140,13 @@ def _loop(x, kind, consts, want, out, flags, status):
         v_rt = (v2t + d_b * w2) - (v1t - d_d * w1)
         r = v_rt / v_rn
         mu0 = (r * A + (1.0 + e) * B) / ((1.0 + e) * (1.0 + C) + r * B)
+        judged = abs(mu0) >= roundoff               # else mu as % of mu0 is undefined, as planar.pim (status 2)
         if kind == 2:
             mu = _sign_j(mu0) * min(abs(mu0), value)
-            pct = 100.0 * mu / mu0
+            pct = 100.0 * mu / mu0 if judged else nan
         elif kind == 1:
             mu = value
-            pct = 100.0 * mu / mu0
+            pct = 100.0 * mu / mu0 if judged else nan
         else:
             pct = value
             mu = pct / 100.0 * mu0
@@ -208,11 +210,11 @@ def _loop(x, kind, consts, want, out, flags, status):
             status[i] = 2                                               # non_finite / undefined direction
             continue
         status[i] = 0
-        opposite = _sign_j(mu) * _sign_j(mu0) < 0 and abs(mu) > 1e-12
-        flags[0, i] = abs(mu) > abs(mu0) * (1 + tol) + 1e-12 and not opposite
+        opposite = judged and _sign_j(mu) * _sign_j(mu0) < 0 and abs(mu) >= roundoff
+        flags[0, i] = judged and abs(mu) > abs(mu0) * (1 + tol) + roundoff and not opposite    # ratio_flags
         flags[1, i] = opposite
-        flags[2, i] = loss < -1e-9 * abs(t0)
-        flags[3, i] = tangential < -1e-9 * abs(t0)
+        flags[2, i] = loss < -roundoff * abs(t0)
+        flags[3, i] = tangential < -roundoff * abs(t0)
         flags[4, i] = math.sqrt(v_rn * v_rn + v_rt * v_rt) < low
         flags[5, i] = rot_f / t1 > share
         flags[6, i] = abs(sp1) > vmax or abs(sp2) > vmax or m1 < mlo or m1 > mhi or m2 < mlo or m2 > mhi
@@ -377,7 +379,7 @@ def pim_outputs(kw: dict, k: int, names, layout: dict, invalid: str):
     consts = np.array([ck.CLOSING_EPS, ck.RATIO_TOLERANCE, speed_in(system, 20.0, "mph"), ck.ROTATION_ENERGY_SHARE,
                        speed_in(system, ck.PLAUSIBLE_SPEED_MPH, "mph"),
                        *(quantity_in(system, "mass", w, "lb") for w in ck.PLAUSIBLE_WEIGHT_LB),
-                       ck.OUTLINE_OUTSIDE_SHARE, ck.OUTLINE_INSIDE_SHARE])
+                       ck.OUTLINE_OUTSIDE_SHARE, ck.OUTLINE_INSIDE_SHARE, ck.ROUNDOFF])
     want = np.zeros(_NSLOT, dtype=np.bool_)
     for name in names:
         for j in _SLOTS.get(name, ()):

@@ -353,12 +353,15 @@ def pim(*, heading, impact_distance, impact_angle, velocity, restitution, mass=N
         r = v_rt / v_rn
         mu0 = critical_impulse_ratio(r, e, A, B, C)
         sliding = None
+        # mu as a percent of mu0 has no value where mu0 is zero, up to round-off (checks.RATIO_ROUNDOFF): not
+        # 1e18 % of a mu0 of 1e-17 (undefined_value names it)
+        zero_mu0 = np.abs(mu0) < ck.RATIO_ROUNDOFF
         if mu_f is not None:
             mu, sliding = friction_limited_ratio(mu0, mu_f)
-            pct = 100.0 * mu / mu0
+            pct = np.where(zero_mu0, np.nan, 100.0 * mu / mu0)[()]
         elif "impulse_ratio" in ratio:
             mu = ratio["impulse_ratio"]
-            pct = 100.0 * mu / mu0
+            pct = np.where(zero_mu0, np.nan, 100.0 * mu / mu0)[()]
         else:
             pct = ratio["impulse_ratio_pct"]
             mu = pct / 100.0 * mu0
@@ -552,7 +555,7 @@ def _pim_checks(mu, mu0, r, loss, tangential, t0, v_rn, v_rt, system, rot_share,
 
 def tangential_check(tangential, t0, r, mu):
     """``tangential_energy_gain``: the work of the tangential impulse at C is negative."""
-    return Check("tangential_energy_gain", tangential < -1e-9 * np.abs(t0),
+    return Check("tangential_energy_gain", tangential < -ck.ROUNDOFF * np.abs(t0),
                  lambda i: (f"The tangential impulse adds {ck.fmt(-ck.at(tangential, i), ',.1f')} of energy at C (its "
                             "work is negative): sliding and shearing at the contact can only dissipate energy. μ pushes "
                             "along the sliding (r = " f"{ck.fmt(ck.at(r, i))}, μ = {ck.fmt(ck.at(mu, i))}); choose a "

@@ -371,7 +371,7 @@ def plausibility_check(system: str, masses, speeds, what: str):
 
 def energy_gain_check(loss, initial):
     return Check(
-        "energy_gained", loss < -1e-9 * np.abs(initial),
+        "energy_gained", loss < -ck.ROUNDOFF * np.abs(initial),
         lambda i: (f"Kinetic energy is gained ({ck.fmt(-ck.at(loss, i), ',.1f')} more after than before): "
                    "a collision can only lose kinetic energy, so these inputs are not physical."),
         "kinetic energy gained, which a collision cannot do.")
@@ -381,19 +381,17 @@ def ratio_checks(mu, mu_c, name="μc", note=None):
     """Impulse ratio beyond the critical ratio, or of the opposite sign. ``note(i)``, if given, is added to the
     message of case ``i`` (that both ratios assume Gamma = 0, say)."""
     note = note or (lambda i: "")
-    tol = ck.RATIO_TOLERANCE
-    beyond = np.abs(mu) > np.abs(mu_c) * (1 + tol) + 1e-12
-    opposite = (np.sign(mu) * np.sign(mu_c) < 0) & (np.abs(mu) > 1e-12)
+    beyond, opposite = ck.ratio_flags(mu, mu_c)        # a critical ratio that is round-off is not judged
     return [
-        Check("impulse_ratio_beyond_critical", beyond & ~opposite,
-              lambda i: (f"|μ| = {ck.fmt(abs(ck.at(mu, i)))} exceeds the critical ratio |{name}| = "
-                         f"{ck.fmt(abs(ck.at(mu_c, i)))}: there is more tangential impulse than sliding at the "
-                         "contact can supply, so the tangential relative velocity reverses." + note(i)),
+        Check("impulse_ratio_beyond_critical", beyond,
+              lambda i: (f"|μ| = {ck.fmt_ratio(abs(ck.at(mu, i)))} exceeds the critical ratio |{name}| = "
+                         f"{ck.fmt_ratio(abs(ck.at(mu_c, i)))}: there is more tangential impulse than sliding at "
+                         "the contact can supply, so the tangential relative velocity reverses." + note(i)),
               f"|μ| above the critical ratio |{name}|: more tangential impulse than sliding can supply."),
         Check("impulse_ratio_opposite", opposite,
-              lambda i: (f"μ = {ck.fmt(ck.at(mu, i))} has the opposite sign of the critical ratio {name} = "
-                         f"{ck.fmt(ck.at(mu_c, i))}: the tangential impulse would speed up sliding at the contact "
-                         "instead of resisting it." + note(i)),
+              lambda i: (f"μ = {ck.fmt_ratio(ck.at(mu, i))} has the opposite sign of the critical ratio {name} = "
+                         f"{ck.fmt_ratio(ck.at(mu_c, i))}: the tangential impulse would speed up sliding at the "
+                         "contact instead of resisting it." + note(i)),
               f"μ of the opposite sign to {name}: the tangential impulse speeds up sliding."),
     ]
 
@@ -621,7 +619,7 @@ def colm(*, approach_angle, mass=None, weight=None, drag_factor=None, rest=None,
         det = np.full(np.shape(m1), np.nan) if fixed2 else colm_determinant(m1, m2, th1, th2)
         across = np.abs(m1 * (V1t - v1t) + (0.0 if fixed2 else m2 * (V2t - v2t)))
         across_share = across / pmag
-        across_floor = 1e-9 * (m1 * V1 + (0.0 if fixed2 else m2 * V2))       # round-off of the momenta
+        across_floor = ck.ROUNDOFF * (m1 * V1 + (0.0 if fixed2 else m2 * V2))   # round-off of the momenta
         energies = _crush_outputs(crush, fixed2, (pd1, pd2), (m1, m2))
 
     with np.errstate(all="ignore"):
@@ -763,7 +761,7 @@ def _travel_separation(k, g, segments, phi):
     v2, least = travel_speed_squared(rows, g)
     total = sum(d for d, *_ in rows)
     scale = 2.0 * g * sum(d * (b * f + np.abs(G)) for d, f, G, b in rows)
-    impossible = least < -1e-12 * scale
+    impossible = least < -ck.ROUNDOFF * scale
     with np.errstate(invalid="ignore", divide="ignore"):
         V = np.sqrt(np.maximum(v2, 0.0))
         f_eq = v2 / (2.0 * g * total)                    # the one drag factor giving V over the whole travel
@@ -1026,8 +1024,11 @@ def ill_conditioned_check(th1, th2, solved):
 
 
 def reversed_approach_checks(v1, v2):
-    """One check per vehicle (both under the code ``reversed_approach``)."""
-    return [Check("reversed_approach", v < 0,
+    """One check per vehicle (both under the code ``reversed_approach``): an impact speed below zero by more
+    than round-off of both speeds (:data:`crashcalc.checks.ROUNDOFF`; a struck vehicle at rest comes out of
+    the momentum balance at -1e-15)."""
+    floor = ck.ROUNDOFF * (np.abs(v1) + np.abs(v2))
+    return [Check("reversed_approach", v < -floor,
                   (lambda i, v=v, k=k: (f"Vehicle {k} impact speed v{k} = {ck.fmt(ck.at(v, i), '.2f')} is negative: the momentum "
                                         f"balance needs vehicle {k} moving opposite to its stated approach direction. "
                                         "Check the approach angles and the rest positions.")),

@@ -87,6 +87,15 @@ _FIXED = {False: _constant((False, False)), True: _constant((False, True))}
 _FIELDS: dict = {}
 
 
+def _ratio_flags(mu: float, mu_c: float) -> tuple[bool, bool]:
+    """:func:`crashcalc.checks.ratio_flags` on two floats: (beyond, opposite)."""
+    a_mu, a_c = abs(mu), abs(mu_c)
+    if not a_c >= ck.RATIO_ROUNDOFF:                 # the critical ratio is round-off: not judged
+        return False, False
+    opposite = _sign(mu) * _sign(mu_c) < 0 and a_mu >= ck.RATIO_ROUNDOFF
+    return (not opposite and a_mu > a_c * (1 + ck.RATIO_TOLERANCE) + ck.RATIO_ROUNDOFF), opposite
+
+
 class _Fallback(Exception):
     """The case is outside what the fast path covers: run the general path."""
 
@@ -280,12 +289,13 @@ def _solve(heading, impact_distance, impact_angle, velocity, restitution, mass, 
     r = v_rt / v_rn
     mu0 = (r * A + (1.0 + e) * B) / ((1.0 + e) * (1.0 + C) + r * B)           # Appendix B
     sliding = None
+    judged = abs(mu0) >= ck.RATIO_ROUNDOFF                 # else mu as % of mu0 is undefined: NaN falls back
     if kind == "available_friction":
         mu, sliding = _sign(mu0) * min(abs(mu0), value), abs(mu0) > value
-        pct = 100.0 * mu / mu0
+        pct = 100.0 * mu / mu0 if judged else math.nan
     elif kind == "impulse_ratio":
         mu = value
-        pct = 100.0 * mu / mu0
+        pct = 100.0 * mu / mu0 if judged else math.nan
     else:
         pct = value
         mu = pct / 100.0 * mu0
@@ -352,11 +362,9 @@ def _solve(heading, impact_distance, impact_angle, velocity, restitution, mass, 
     if not _finite(out) or not (fixed2 or all(map(math.isfinite, (m2, I2, I2 / m2)))):
         raise _Fallback                                                       # non_finite / undefined_value
     # warnings (the masks of planar._pim_checks and its helpers, judged on floats)
-    tol = ck.RATIO_TOLERANCE
-    opposite = _sign(mu) * _sign(mu0) < 0 and abs(mu) > 1e-12
+    beyond, opposite = _ratio_flags(mu, mu0)
     slow, vmax, mlo, mhi = _limits(system)
-    fired = ((abs(mu) > abs(mu0) * (1 + tol) + 1e-12) and not opposite, opposite,
-             loss < -1e-9 * abs(t0), tangential < -1e-9 * abs(t0),
+    fired = (beyond, opposite, loss < -ck.ROUNDOFF * abs(t0), tangential < -ck.ROUNDOFF * abs(t0),
              math.sqrt(v_rn * v_rn + v_rt * v_rt) < slow,
              rot_share > ck.ROTATION_ENERGY_SHARE,
              abs(sp1) > vmax or abs(sp2) > vmax or m1 < mlo or m1 > mhi or (not fixed2 and (m2 < mlo or m2 > mhi)),
@@ -533,11 +541,10 @@ def _impact(velocity, restitution, mass, weight, impulse_ratio, impulse_ratio_pc
     if not _finite(out):
         raise _Fallback                                                       # non_finite
     undefined = math.isnan(dir1) or math.isnan(dir2)
-    tol = ck.RATIO_TOLERANCE
-    opposite = _sign(mu) * _sign(mu_c) < 0 and abs(mu) > 1e-12
+    beyond, opposite = _ratio_flags(mu, mu_c)
     vmax = speed_in(system, ck.PLAUSIBLE_SPEED_MPH, "mph")
     mlo, mhi = (quantity_in(system, "mass", w, "lb") for w in ck.PLAUSIBLE_WEIGHT_LB)
-    fired = ((abs(mu) > abs(mu_c) * (1 + tol) + 1e-12) and not opposite, opposite, loss < -1e-9 * abs(t0),
+    fired = (beyond, opposite, loss < -ck.ROUNDOFF * abs(t0),
              math.sqrt(v_rn * v_rn + v_rt * v_rt) < speed_in(system, 20.0, "mph"),
              abs(sp1) > vmax or abs(sp2) > vmax or m1 < mlo or m1 > mhi or m2 < mlo or m2 > mhi)
     warnings, flags = (), dict.fromkeys(_IMPACT_CODES, np.False_)
@@ -744,11 +751,12 @@ def _colm(approach_angle, mass, weight, drag_factor, rest, rest_distance, depart
         raise _Fallback                                                       # non_finite / undefined_value
     # warnings (the masks of pointmass._colm_checks and plausibility_check, judged on floats)
     tol = ck.RESTITUTION_TOLERANCE
-    opposite = _sign(mu) * _sign(mu_c) < 0 and abs(mu) > 1e-12
+    beyond, opposite = _ratio_flags(mu, mu_c)
     slow, vmax, mlo, mhi = _limits(system)
-    fired = (e < -tol, e > 1 + tol, (abs(mu) > abs(mu_c) * (1 + ck.RATIO_TOLERANCE) + 1e-12) and not opposite,
-             opposite, loss < -1e-9 * abs(t0), math.sqrt(v_rn * v_rn + v_rt * v_rt) < slow,
-             1.0 / abs(sin_rel) > ck.CONDITION_WARN, v1 < 0 or v2 < 0,
+    reversed_floor = ck.ROUNDOFF * (abs(v1) + abs(v2))                   # pointmass.reversed_approach_checks
+    fired = (e < -tol, e > 1 + tol, beyond, opposite, loss < -ck.ROUNDOFF * abs(t0),
+             math.sqrt(v_rn * v_rn + v_rt * v_rt) < slow,
+             1.0 / abs(sin_rel) > ck.CONDITION_WARN, v1 < -reversed_floor or v2 < -reversed_floor,
              abs(rot1) > ck.ROTATION_WARN_DEG or abs(rot2) > ck.ROTATION_WARN_DEG,
              abs(v1) > vmax or abs(v2) > vmax or m1 < mlo or m1 > mhi or m2 < mlo or m2 > mhi, not gam_given)
     if any(fired):
