@@ -33,6 +33,7 @@ import os
 import re
 import sys
 import warnings
+from decimal import Decimal, InvalidOperation
 from pathlib import Path
 from typing import Callable
 
@@ -75,6 +76,13 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message):   # one line, status 2
         raise _UsageError(message)
 
+    def _get_values(self, action, arg_strings):
+        # "--indent=--": argparse (3.11) drops the value "--" and hands the option an empty list, which no
+        # type checked ("--indent" then failed inside json.dumps); the value is read, and refused, as given
+        if action.option_strings and action.nargs is None and arg_strings == ["--"]:
+            return self._get_value(action, "--")
+        return super()._get_values(action, arg_strings)
+
     def print_help(self, file=None):   # argparse itself would drop a failed write silently
         out = file or sys.stdout
         if out is None:
@@ -95,11 +103,11 @@ class _OutputError(Exception):
 
 
 def _indent(text: str) -> int:
-    """``--indent``: an integer from 0 to :data:`MAX_INDENT`."""
-    n = _integer(text)
-    if n is None or not 0 <= n <= MAX_INDENT:
+    """``--indent``: an integer from 0 to :data:`MAX_INDENT` (an integer literal: "2", not "2.0")."""
+    d = _whole_value(text)
+    if d is None or d.as_tuple().exponent != 0 or not 0 <= d <= MAX_INDENT:
         raise argparse.ArgumentTypeError(f"must be an integer from 0 to {MAX_INDENT}; got {cs.short(text)}")
-    return n
+    return int(d)
 
 
 #: Longest text of a number option read [characters]: "10000000" or "1e7" is short; a longer one is refused
@@ -119,39 +127,36 @@ def _given(text: str) -> str:
     return json.dumps(text[:MAX_NUMBER_CHARS], ensure_ascii=False)[:-1] + f'…" ({len(text):,} characters)'
 
 
-def _integer(text: str) -> int | None:
-    """``text`` as an int when it is an integer literal ("12", "+3", "1_000"), else None (no float parsed)."""
+def _whole_value(text: str) -> Decimal | None:
+    """``text`` as an exact decimal number ("12", "+3", "1_000", "1e5", "100000.0"), or None: not ASCII, too
+    long (:data:`MAX_NUMBER_CHARS`), not a number, not finite. Exact, so that "9223372036854775807.0" is
+    that integer and "1.0000000000000000001" no whole number (a float would round both)."""
     t = text.strip()
-    if len(t) > MAX_NUMBER_CHARS or not t.isascii():    # int() also reads other scripts' digits ("١٢")
+    if not t or len(t) > MAX_NUMBER_CHARS or not t.isascii():      # int() would read other scripts' digits
         return None
     try:
-        return int(t)
-    except ValueError:
+        d = Decimal(t)
+    except (InvalidOperation, ValueError):
         return None
+    return d if d.is_finite() else None
 
 
 def whole(low: int, high: int, high_text: str = ""):
     """The argparse ``type`` of an integer option from ``low`` to ``high``: an integer literal, or a number
-    literal of a whole value ("1e5", "100000.0"); anything else (a fraction, inf, nan, a 400-digit literal,
-    a value out of range) is refused with one line naming the option and the range, before the value is used.
+    literal of a whole value ("1e5", "100000.0"), read exactly; anything else (a fraction, inf, nan, a
+    400-digit literal, a value out of range) is refused with one line naming the option and the range,
+    before the value is used.
 
-    >>> whole(1, 10)("1e1"), whole(0, 2 ** 63 - 1)("9223372036854775807")
+    >>> whole(1, 10)("1e1"), whole(0, 2 ** 63 - 1)("9223372036854775807.0")
     (10, 9223372036854775807)
     """
     span = f"a whole number from {low:,} to {high_text or f'{high:,}'}"
 
     def parse(text: str) -> int:
-        n = _integer(text)
-        if n is None and len(text.strip()) <= MAX_NUMBER_CHARS and text.isascii():
-            try:
-                f = float(text)
-            except ValueError:
-                f = math.nan
-            if math.isfinite(f) and f == math.floor(f):
-                n = int(f)
-        if n is None or not low <= n <= high:
+        d = _whole_value(text)
+        if d is None or d != d.to_integral_value() or not low <= d <= high:   # compared before int(): 1e999999
             raise argparse.ArgumentTypeError(f"must be {span}; got {_given(text)}")
-        return n
+        return int(d)
 
     parse.__name__ = "whole number"       # what argparse calls the type in its own messages
     return parse
@@ -358,12 +363,12 @@ def _report(args):
 def write_file(path: str, data: bytes, what: str) -> None:
     """``data`` into the file ``path``, whole or not at all: a regular file (or a new one) is written beside
     itself under a temporary name and renamed over ``path``, so that a full disk never leaves half a PDF
-    behind; a directory, a device or a pipe (/dev/full, /dev/stdout) is opened as it is, and says why it
-    cannot be written. :class:`OutputError` (exit status 1) with ``what`` and the reason if it cannot be."""
+    behind; a directory, a device, a pipe (/dev/full, /dev/stdout) or a symbolic link is opened as it is, and
+    says why it cannot be written. :class:`OutputError` (exit status 1) with ``what`` and the reason if it cannot be."""
     target = Path(path)
     try:
-        try:
-            regular = not target.exists() or target.is_file()
+        try:            # a symbolic link is written through, as open() would: not replaced by a file
+            regular = not target.is_symlink() and (not target.exists() or target.is_file())
         except OSError:
             regular = False
         if regular:

@@ -124,7 +124,8 @@ def along_side(start: tuple[float, float], stop: tuple[float, float], steps: int
         C's (forward, lateral) coordinates from the CG, lateral positive to the
         left [length].
     steps : int
-        Points of the line, ends included [-].
+        Points of the line, ends included, 1 to :data:`MAX_POINTS` [-]
+        (``InputError`` naming ``steps`` otherwise).
 
     Returns
     -------
@@ -141,7 +142,7 @@ def along_side(start: tuple[float, float], stop: tuple[float, float], steps: int
     >>> [round(float(x), 2) for x in d], [round(float(x), 1) for x in phi]
     ([2.6, 4.09, 6.9], [90.0, 142.1, 159.4])
     """
-    t = np.linspace(0.0, 1.0, int(steps))
+    t = np.linspace(0.0, 1.0, whole("steps", steps, 1, MAX_POINTS))
     fwd = start[0] + (stop[0] - start[0]) * t
     lat = start[1] + (stop[1] - start[1]) * t
     return np.hypot(fwd, lat), np.degrees(np.unwrap(np.arctan2(lat, fwd)))

@@ -95,6 +95,16 @@ def test_negative_numbers_in_any_notation_are_values_not_options():
              "--range restitution: the sweep leaves its valid range: must be in [0, 1]; got -0.001")
 
 
+@pytest.mark.parametrize("option, message", [
+    ("--indent", 'argument --indent: must be an integer from 0 to 16; got "--"'),
+    ("--n", 'argument --n: must be a whole number from 1 to 10,000,000; got "--"'),
+])
+def test_an_option_given_a_double_dash_as_its_value_refuses_it(option, message):
+    """Found by the fuzz suite: argparse handed --indent=-- an empty list, and json.dumps failed (exit 1)."""
+    argv = ["montecarlo", COLM_MC] if option == "--n" else ["solve", PIM]
+    one_line(run_cli(*argv, f"{option}=--"), 2, message)
+
+
 def test_a_seed_above_2_to_the_53_keeps_every_digit():
     """A seed is an integer: parsed as one (a float would round 2^53 + 1 to 2^53, another run)."""
     seed = 2 ** 53 + 1
@@ -216,6 +226,13 @@ def test_a_sweep_axis_bounds_its_steps(steps):
         axis("restitution", 0, 1, steps)
 
 
+@pytest.mark.parametrize("steps", [float("inf"), 0, 10 ** 400, 2.5])
+def test_along_side_bounds_its_steps(steps):
+    from crashcalc.sweep import along_side
+    with pytest.raises(InputError, match=r"^steps: must be a whole number from 1 to 1,000,000; got "):
+        along_side((0.0, 2.6), (1.0, 2.6), steps)
+
+
 @pytest.mark.parametrize("low, high", [(0, float("inf")), (float("nan"), 1), ("0", 1), (None, 1)])
 def test_a_sweep_axis_bounds_its_range(low, high):
     with pytest.raises(InputError, match=r"^restitution: the range must be two finite numbers LO HI"):
@@ -266,6 +283,14 @@ def test_a_report_replaces_an_old_file_whole(tmp_path):
     run = run_cli("report", PIM, "-o", out)
     assert run.status == 0 and run.err == "" and run.out == ""
     assert out.read_bytes().startswith(b"%PDF") and [p.name for p in tmp_path.iterdir()] == ["r.pdf"]
+
+
+def test_a_report_through_a_symbolic_link_writes_the_file_it_names(tmp_path):
+    real = tmp_path / "real.pdf"
+    real.write_bytes(b"old")
+    os.symlink(real, tmp_path / "link.pdf")
+    assert run_cli("report", PIM, "-o", tmp_path / "link.pdf").status == 0
+    assert (tmp_path / "link.pdf").is_symlink() and real.read_bytes().startswith(b"%PDF")
 
 
 def test_montecarlo_samples_not_written_are_status_1_a_bad_name_status_2(tmp_path):
