@@ -243,6 +243,69 @@ def case_files(draw) -> bytes:
     return draw(case_text(case))
 
 
+# ------------------------------------------------------------------ command-line options and blocks --
+
+#: Texts of a number option as a user, a script or a paste may give it: integers of any size, numbers in
+#: every notation, infinities, NaN, fractions, other scripts' digits, what is no number at all.
+OPTION_TEXTS = ["0", "1", "-1", "-0", "+3", "2.5", "1e5", "1E400", "-1e400", "1e-3", "1e999999999", "inf", "-inf",
+                "nan", "NaN", "Infinity", "-Infinity", "1" + "0" * 400, "9" * 5000, "", " ", "x", "0x10", "1_000",
+                "\u0661\u0662", "\uff11", "1e", "--", "-x", "3.0", "9223372036854775807", "9223372036854775808",
+                "9223372036854775807.0", "1.0000000000000000001", "10000000", "10000001", "32", "33", "16", "17"]
+option_texts = st.one_of(st.sampled_from(OPTION_TEXTS), st.integers(-(10 ** 30), 10 ** 30).map(str),
+                         st.floats().map(repr), st.floats(-1e3, 1e3).map(lambda f: f"{f:e}"), st.text(max_size=12))
+
+#: Paths an uncertainty block may name: inputs of the examples' methods, fields they do not give, no field.
+DISTRIBUTION_PATHS = ["vehicles.0.drag_factor", "vehicles.1.drag_factor", "vehicles.0.approach_angle",
+                      "vehicles.1.approach_angle", "vehicles.0.weight", "restitution", "crush_angle",
+                      "vehicles.0.speed", "vehicles.0.rest.0", "vehicles.1.heading", "vehicles.2.mass", "name",
+                      "vehicles.0", "", "x" * 300]
+
+
+def _plausible_distribution(draw, plausible):
+    """A distribution of one of ``plausible`` ((path, lowest, highest) of a seed's inputs): uniform,
+    triangular or normal inside that span, which may still refuse many samples (directions near parallel)."""
+    path, lo, hi = draw(st.sampled_from(plausible))
+    a, b = sorted(draw(st.tuples(st.floats(lo, hi), st.floats(lo, hi))))
+    assume_b = b if b > a else a + (hi - lo) * 1e-3
+    kind = draw(st.sampled_from(["uniform", "triangular", "normal", "truncated_normal"]))
+    item = {"path": path, "distribution": kind}
+    if kind in ("uniform", "triangular", "truncated_normal"):
+        item.update(low=a, high=assume_b)
+    if kind in ("normal", "truncated_normal"):
+        item.update(mean=(a + assume_b) / 2, sd=max((assume_b - a) / 4, 1e-6))
+    return item
+
+
+@st.composite
+def uncertainty_blocks(draw, plausible=()) -> dict:
+    """An ``uncertainty`` block: sizes, seeds and distributions, each field mostly plausible, often hostile.
+    ``plausible``: (path, lowest, highest) of inputs of the case the block is for; half the blocks draw
+    their distributions from them (runs that give statistics, or warn), the others anything."""
+    block = {}
+    tame = bool(plausible) and draw(st.booleans())
+    for key, good in (("n", st.integers(1, 50)), ("seed", st.integers(0, 2 ** 63 - 1))):
+        if draw(st.booleans()):
+            block[key] = draw(good if tame else st.one_of(good, numbers, wrong_types))
+    if draw(st.integers(0, 3)) == 0:
+        choices = st.sampled_from(["random", "sobol"])
+        block["sampling"] = draw(choices if tame else st.one_of(choices, st.sampled_from(["Sobol", ""]), wrong_types))
+    inputs = []
+    for _ in range(draw(st.integers(1 if tame else 0, 3))):
+        if tame:
+            item = _plausible_distribution(draw, plausible)
+            if any(i["path"] == item["path"] for i in inputs):
+                continue
+        else:
+            item = {"path": draw(st.one_of(st.sampled_from(DISTRIBUTION_PATHS), texts)),
+                    "distribution": draw(st.one_of(st.sampled_from(["normal", "uniform", "triangular",
+                                                                    "truncated_normal"]), texts))}
+            for key in draw(st.sets(st.sampled_from(["mean", "sd", "low", "high", "mode", "other"]))):
+                item[key] = draw(st.one_of(st.floats(-200, 200), numbers, wrong_types))
+        inputs.append(item)
+    block["inputs"] = inputs if tame else draw(st.one_of(st.just(inputs), st.just(inputs), wrong_types))
+    return block
+
+
 # ------------------------------------------------------------------ worksheet arguments --
 
 #: The article's arguments of each worksheet (Example 2, Fig. 10; Example 1 continued, Fig. 3).
