@@ -876,7 +876,9 @@ def run(case: dict, outputs=None, *, n: int | None = None, seed: int | None = No
         nominal.pop("case", None)
         nominal.pop("result", None)
     results = {o: st.result() for o, st in zip(outs, stats)}
-    found = run_warnings(n, n_valid, counts, results, [(k, evaluator.diagnose(x)) for k, x in refused_first])
+    few = n_valid / n < LOW_VALID_SHARE                  # the first refused samples are examined only to warn
+    found = run_warnings(n, n_valid, counts, results,
+                         [(k, evaluator.diagnose(x)) for k, x in refused_first] if few else [])
     return MonteCarlo(n, seed, sampling, "reconstruction" if isinstance(evaluator, Reconstructing) else "forward",
                       tuple(evaluator.input_names), n_valid / n, n_nonphys / n, checks, results, sensitivity,
                       int(np.count_nonzero(sens_ok)), passes, None if samples is None else str(samples), nominal,

@@ -142,6 +142,11 @@ class Frozen:
             elif name == "flags" and type(v) is not ReadOnlyFlags:
                 object.__setattr__(self, name, ReadOnlyFlags(v))
 
+    def __setstate__(self, state):
+        """Unpickled or deep-copied (numpy hands back writable arrays): read-only again."""
+        self.__dict__.update(state)
+        Frozen.__post_init__(self)
+
 
 @lru_cache(maxsize=None)
 def _field_names(cls) -> tuple[str, ...]:

@@ -125,6 +125,7 @@ def test_read_only_results_pickle_copy_and_compare_as_before():
     res = cs.run(cs.prepare(cs.load(EXAMPLES / "colm_example1_continued.json")))
     for other in (pickle.loads(pickle.dumps(res)), copy.deepcopy(res), copy.copy(res)):
         assert type(other.flags) is ReadOnlyFlags
+        assert_read_only(other)                          # numpy unpickles writable arrays: frozen again
         assert other.to_dict().keys() == res.to_dict().keys()
         assert np.array_equal(other.impact_speed, res.impact_speed)
         assert {k: bool(v) for k, v in other.flags.items()} == {k: bool(v) for k, v in res.flags.items()}

@@ -140,7 +140,8 @@ def test_the_kernel_judges_a_tiny_mu0_beyond_round_off_as_the_worksheet_does(see
         np.testing.assert_array_equal(fused[name], np.asarray(res.flags[name.split(".")[1]]), err_msg=name)
     mu, mu0 = np.asarray(res.impulse_ratio), np.asarray(res.critical_impulse_ratio)
     old = [old_ratio_flags(float(a), float(b)) for a, b in zip(mu, mu0)]    # away from round-off: as before
-    assert fused[RATIO_FLAGS[0]].tolist() == [o[0] for o in old] and fused[RATIO_FLAGS[1]].tolist() == [o[1] for o in old]
+    assert fused[RATIO_FLAGS[0]].tolist() == [o[0] for o in old]
+    assert fused[RATIO_FLAGS[1]].tolist() == [o[1] for o in old]
     _agree_one_by_one(kw, k)
 
 

@@ -354,7 +354,8 @@ def test_report_cuts_every_long_text_field_with_a_visible_mark():
     pages = pages_text(huge_report())                 # pypdf reads every page (it gave up on one before)
     text = squeezed(" ".join(pages)).replace("\u200b", "")
     limits = report.TEXT_LIMITS
-    for start, size, limit in (("W", 20_000, limits["vehicle name"]), ("Veh2" + "B" * 20, 20_000, limits["vehicle name"]),
+    for start, size, limit in (("W", 20_000, limits["vehicle name"]),
+                               ("Veh2" + "B" * 20, 20_000, limits["vehicle name"]),
                                ("Case" + "N" * 20, 20_000, limits["name"]), ("x" * 40, 100_000, limits["notes"])):
         assert start in text, start
         assert f"(cut:{size - limit:,}characters)" in text, (start, size - limit)
