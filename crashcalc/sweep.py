@@ -23,12 +23,12 @@ import numpy as np
 
 from . import batch
 from . import case as cs
-from .case.blocks import input_field
+from .case.blocks import input_field, whole
 from .case.model import prepare_case
 from .case.paths import result_getter, result_kind, with_value
 from .case.solve import run
 from .units import DISPLAY_SUFFIX, label
-from .validation import InputError, number
+from .validation import InputError, number, quote
 
 #: Most points of one sweep (a grid of 1000 x 1000).
 MAX_POINTS = 1_000_000
@@ -87,13 +87,14 @@ def axis(path: str, low: float | None = None, high: float | None = None, steps: 
             if arr.size < 1 or not np.all(np.isfinite(arr)):
                 raise InputError(name, "the values must be finite numbers (at least one)", source="vary")
             return arr
-        if steps is None or isinstance(steps, bool) or int(steps) != steps or not 1 <= steps <= MAX_POINTS:
-            raise InputError(name, f"--steps must be a whole number in [1, {MAX_POINTS:,}]; got {steps!r}",
-                             source="steps")
-        if lo is None or hi is None or not (math.isfinite(lo) and math.isfinite(hi)):
-            raise InputError(name, f"the range must be two finite numbers LO HI; got {lo!r} {hi!r}",
+        try:
+            n = whole("steps", steps, 1, MAX_POINTS)
+        except InputError as exc:
+            raise InputError(name, f"--steps {exc.message}", source="steps") from None
+        if not (_finite_number(lo) and _finite_number(hi)):
+            raise InputError(name, f"the range must be two finite numbers LO HI; got {quote(lo)} {quote(hi)}",
                              source="range")
-        return np.linspace(float(lo), float(hi), int(steps))
+        return np.linspace(float(lo), float(hi), n)
 
     paths, vals = [path], [one(low, high, values, path)]
     for p, spec_ in (link or {}).items():
@@ -109,6 +110,11 @@ def axis(path: str, low: float | None = None, high: float | None = None, steps: 
     return Axis(tuple(paths), tuple(vals))
 
 
+def _finite_number(x) -> bool:
+    return isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, (bool, np.bool_)) \
+        and math.isfinite(x)
+
+
 def along_side(start: tuple[float, float], stop: tuple[float, float], steps: int) -> tuple[np.ndarray, np.ndarray]:
     """Impact distances and angles of C moved on a straight line in a vehicle's frame.
 
@@ -118,7 +124,8 @@ def along_side(start: tuple[float, float], stop: tuple[float, float], steps: int
         C's (forward, lateral) coordinates from the CG, lateral positive to the
         left [length].
     steps : int
-        Points of the line, ends included [-].
+        Points of the line, ends included, 1 to :data:`MAX_POINTS` [-]
+        (``InputError`` naming ``steps`` otherwise).
 
     Returns
     -------
@@ -135,7 +142,7 @@ def along_side(start: tuple[float, float], stop: tuple[float, float], steps: int
     >>> [round(float(x), 2) for x in d], [round(float(x), 1) for x in phi]
     ([2.6, 4.09, 6.9], [90.0, 142.1, 159.4])
     """
-    t = np.linspace(0.0, 1.0, int(steps))
+    t = np.linspace(0.0, 1.0, whole("steps", steps, 1, MAX_POINTS))
     fwd = start[0] + (stop[0] - start[0]) * t
     lat = start[1] + (stop[1] - start[1]) * t
     return np.hypot(fwd, lat), np.degrees(np.unwrap(np.arctan2(lat, fwd)))
