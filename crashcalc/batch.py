@@ -43,6 +43,11 @@ from .pointmass import colm, impact
 from .results import COLMResult, PIMResult, PointMassImpactResult
 from .validation import InputError, pair, quote
 
+class Cancelled(Exception):
+    """Raised by a chunked run (:func:`crashcalc.montecarlo.run`, :func:`crashcalc.sweep.sweep`) when its
+    ``cancel`` callback, polled after each chunk, returns True (a page's Cancel button, a job's time budget)."""
+
+
 #: Default number of cases per worksheet call. Measured on the project machine
 #: (benchmarks/README.md): 8192 to 16384 are fastest for both worksheets, with a
 #: working memory of about 10-20 MB; from 65536 up, the temporaries of one call

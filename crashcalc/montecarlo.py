@@ -83,6 +83,7 @@ from scipy.special import ndtr, ndtri
 from scipy.stats import qmc, truncnorm
 
 from . import batch
+from .batch import Cancelled
 from . import case as cs
 from .case.blocks import MAX_SAMPLES, distribution_params, input_field
 from .case.model import Case, prepare_case
@@ -117,10 +118,6 @@ DEFAULT_OUTPUTS = {
 }
 _WORKSHEETS = {"pim": pim, "colm": colm, "point_mass": impact}
 _TINY = 2.0 ** -54
-
-
-class Cancelled(Exception):
-    """Raised by :func:`run` when its ``cancel`` callback returns True (a page's stop button)."""
 
 
 # ---------------------------------------------------------------- sampling --

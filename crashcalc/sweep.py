@@ -17,6 +17,7 @@ one linked axis: :func:`along_side` gives its impact distances and angles.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -180,7 +181,8 @@ def _check_axis(typed, ax: Axis) -> None:
             raise InputError(p, f"the sweep leaves its valid range: {exc.message}", source="range") from None
 
 
-def sweep(case: dict, axes, outputs=None, *, chunk: int = batch.DEFAULT_CHUNK) -> Table:
+def sweep(case: dict, axes, outputs=None, *, chunk: int = batch.DEFAULT_CHUNK,
+          progress: Callable[[int, int], None] | None = None, cancel: Callable[[], bool] | None = None) -> Table:
     """Evaluate a case over one axis or a grid of two, keeping chosen outputs.
 
     Parameters
@@ -194,6 +196,12 @@ def sweep(case: dict, axes, outputs=None, *, chunk: int = batch.DEFAULT_CHUNK) -
         Result paths (as ``seek --target``); default :data:`DEFAULT_OUTPUTS`.
     chunk : int
         Points per worksheet call [-].
+    progress : callable ``(done, total)``, optional
+        Called after each chunk with the points evaluated and the sweep's
+        points [-].
+    cancel : callable ``() -> bool``, optional
+        Polled after each chunk; True stops the sweep with
+        :class:`crashcalc.batch.Cancelled`.
 
     Returns
     -------
@@ -253,6 +261,10 @@ def sweep(case: dict, axes, outputs=None, *, chunk: int = batch.DEFAULT_CHUNK) -
         for r in (res.values() if isinstance(res, dict) else (res,)):
             for w in r.warnings:
                 flagged[w.code] = flagged.get(w.code, 0) + w.count
+        if progress is not None:
+            progress(stop, total)
+        if cancel is not None and cancel():
+            raise batch.Cancelled("sweep cancelled")
     system = typed.system
     units = {p: _unit(cs.field_for(p).kind, system) for p in columns}
     units.update({o: _unit(output_kind(typed.method, o), system) for o in outs})
