@@ -1,51 +1,53 @@
-"""The Uncertainty page's parts: the ``uncertainty`` block as a grid, the Monte Carlo run in a thread of its
-own (a progress bar and a Cancel button while it runs), the results cached on the case, their tables,
-histograms and downloads.
+"""The Uncertainty page's parts: the ``uncertainty`` block as a grid, the Monte Carlo run as a job on the
+server's executor (its place in the queue, then a progress bar, and a Cancel button), the results kept by
+the run's key, their tables, histograms and downloads.
 
-The engine is :func:`crashcalc.montecarlo.run`: synchronous, chunked, calling ``progress(done, total)``
-after each chunk and polling ``cancel()``. A run here is a :class:`Job`: a daemon thread running it, its
-progress kept in the job, its result kept by the run's key (the case's JSON, which holds N and the seed,
-and the outputs) in a small store shared by the sessions. The page shows the job's progress in a fragment
-that reruns itself every :data:`POLL` seconds while the run lasts, so the session is never blocked (the
-rest of the page, and every other page, stays usable), and a Cancel button that sets the flag the run
-polls. numpy releases the GIL in the chunks' array work, so other sessions keep being served meanwhile.
+The engine is :func:`crashcalc.montecarlo.run` (chunked; progress after each chunk, a cancel flag polled
+between chunks), run by :func:`workbench.jobs.tasks.montecarlo` in a worker process of the server's job
+executor (:mod:`workbench.jobs`): never in the script's thread nor in the server's process, at most so many
+at a time server-wide, one per session, within a time budget, stopped when the tab closes. Its result is
+kept by the run's key (the case's JSON, which holds N and the seed, and the outputs) and shared by the
+sessions. The page shows the job in a fragment that refreshes itself (:func:`workbench.jobs.panel.
+progress_panel`), so the rest of the page, and every other page, stays usable meanwhile.
+
+N is capped by a server setting (``CRASHCALC_MAX_SAMPLES``, default 10^6; a reconstruction, every sample
+solved again, ``CRASHCALC_MAX_SAMPLES_RECONSTRUCTION``, 10^4): a larger N, typed or from a link, is
+refused on the page with the range; the case format and the command line take up to 10^7.
 """
 
 from __future__ import annotations
 
 import json
-import logging
 import tempfile
-import threading
-from collections import OrderedDict
 from pathlib import Path
 
 import streamlit as st
 
 from crashcalc import case as cs
 from crashcalc import montecarlo
-from crashcalc.case.blocks import DISTRIBUTIONS, Distribution, Uncertainty
+from crashcalc.case.blocks import DEFAULT_SAMPLES, DISTRIBUTIONS, MAX_SAMPLES, Distribution, Uncertainty
 from crashcalc.case.schema import fields_of
-from crashcalc.checks import CHECKS, CollisionError
+from crashcalc.checks import CHECKS
 
-from . import analysis, navigation, plots, session, tables
+from . import analysis, jobs, navigation, plots, session, tables
+from .jobs import panel, tasks
 from .sheets import F0, Fmt, Row, Table
 from .text import plain
 from .widgets import Column, Form, choice_at, number_at, records, toggle_at
 from .workspace import canonical_json
 
 BLOCK = "uncertainty"
-#: Seconds between two looks at a running job (the progress bar's refresh).
-POLL = 0.4
-#: Most results kept (shared by the sessions), and most samples a samples download holds.
-KEEP = 32
+#: The first word of a run's key (the session's job may be another page's).
+KIND = "montecarlo"
+#: Seconds the run right after Run waits for the job (a small run then shows its results at once).
+FIRST_WAIT = 0.3
+#: Most samples a samples download holds.
 SAMPLES_CAP = 100_000
 DISTRIBUTION_LABELS = {"normal": "Normal (mean, sd)", "uniform": "Uniform (low, high)",
                        "triangular": "Triangular (low, mode, high)",
                        "truncated_normal": "Truncated normal (mean, sd, low, high)"}
 SAMPLING = {"random": "Random", "sobol": "Sobol' points"}
-_JOB = "_montecarlo_job"
-_LOG = logging.getLogger(__name__)
+_JUST_STARTED = "_montecarlo_just_started"
 
 
 # ------------------------------------------------------------------ the block --
@@ -72,7 +74,8 @@ def editor(form: Form) -> None:
     cols = st.columns([1.5, 1.3, 1.4, 1.8])      # N and seed keep their +/- on a 1024 px projector
     spec = fields_of(Uncertainty)
     number_at(form, "uncertainty.n", spec["n"].label, whole=True, container=cols[0],
-              placeholder=f"{spec['n'].default:,.0f} if empty", help="1 to 10,000,000, drawn in chunks.")
+              placeholder=f"{spec['n'].default:,.0f} if empty", help=_n_help(form.entry.draft))
+    _cap_note(form, cols[0])
     number_at(form, "uncertainty.seed", spec["seed"].label, whole=True, container=cols[1],
               placeholder=f"{spec['seed'].default:g} if empty", help="The same seed draws the same samples, bit for bit.")
     with cols[2]:
@@ -84,6 +87,19 @@ def editor(form: Form) -> None:
                       spec["sample_evidence"].default,
                       help="Each sample's evidence values drawn from normals of their standard deviations; the "
                            "unknowns are solved again for every sample.")
+
+
+def _cap_note(form: Form, where) -> None:
+    """Beside the N field: this server's range, when the draft's N is beyond it (and the block is valid)."""
+    if form.problems_at("uncertainty.n"):
+        return                          # the field's own problem is shown beside it already
+    try:
+        problem = cap_problem(form.entry.draft)
+    except jobs.SettingsError:
+        return                          # said where the Run button would be
+    if problem:
+        text = problem.removeprefix("Samples N: ")
+        where.caption(f":red[{plain(text[0].upper() + text[1:])}]")
 
 
 def reconstructing(draft: dict) -> bool:
@@ -136,85 +152,49 @@ def _keep_outputs(key: str, store: str, page: str) -> None:
 
 # ------------------------------------------------------------------ runs --
 
-_STORE: OrderedDict = OrderedDict()
-_STORE_LOCK = threading.Lock()
-
-
 def run_key(draft: dict, outs: list[str]) -> str:
     """What a run's result depends on: the case (its block holds N, the seed and the sampling) and the
     outputs."""
-    return json.dumps([canonical_json(draft), list(outs)], separators=(",", ":"))
+    return f"{KIND}:" + json.dumps([canonical_json(draft), list(outs)], separators=(",", ":"))
 
 
 def stored(key: str):
     """The result of the run ``key`` if some session has made it (None if not)."""
-    with _STORE_LOCK:
-        result = _STORE.get(key)
-        if result is not None:
-            _STORE.move_to_end(key)
-        return result
+    return panel.result(key)
 
 
-def _store(key: str, result) -> None:
-    with _STORE_LOCK:
-        _STORE[key] = result
-        _STORE.move_to_end(key)
-        while len(_STORE) > KEEP:
-            _STORE.popitem(last=False)
+def samples(draft: dict) -> int | None:
+    """The N of the draft's block (the format's default when it gives none; None if it is not a number)."""
+    block = draft.get("uncertainty")
+    n = block.get("n") if isinstance(block, dict) else None
+    if n is None:
+        return DEFAULT_SAMPLES
+    return int(n) if cs.is_number(n) and n == int(n) else None
 
 
-class Job:
-    """One Monte Carlo run in a daemon thread: its key, progress, state and, when it failed, why.
-
-    ``state`` is "running", "done" (the result is in the store under ``key``), "cancelled" or
-    "failed" (``error`` says why, naming the field).
-    """
-
-    def __init__(self, key: str, case: dict, outs: list[str]):
-        self.key, self.done, self.total = key, 0, 1
-        self.state, self.error = "running", ""
-        self._stop = threading.Event()
-        self.thread = threading.Thread(target=self._work, args=(case, list(outs)), daemon=True,
-                                       name="crashcalc-montecarlo")
-
-    def start(self) -> "Job":
-        self.thread.start()
-        return self
-
-    @property
-    def running(self) -> bool:
-        return self.state == "running"
-
-    @property
-    def stopping(self) -> bool:
-        return self._stop.is_set()
-
-    def cancel(self) -> None:
-        self._stop.set()
-
-    def _progress(self, done: int, total: int) -> None:
-        self.done, self.total = done, total
-
-    def _work(self, case: dict, outs: list[str]) -> None:
-        try:
-            result = montecarlo.run(case, outs, progress=self._progress, cancel=self._stop.is_set)
-        except montecarlo.Cancelled:
-            self.state = "cancelled"
-            return
-        except (cs.InputError, CollisionError, ValueError) as exc:
-            self.error, self.state = str(exc), "failed"
-            return
-        except Exception as exc:            # a thread's failure must reach the page, not vanish
-            _LOG.exception("Monte Carlo run failed")
-            self.error, self.state = f"the run failed: {type(exc).__name__}: {exc}", "failed"
-            return
-        _store(self.key, result)
-        self.state = "done"
+def sample_cap(draft: dict) -> int:
+    """The largest N this server's page runs for the draft (a reconstruction's cap, or a forward run's)."""
+    return jobs.settings().sample_cap(reconstructing(draft))
 
 
-def job() -> Job | None:
-    """The session's latest run."""
-    return st.session_state.get(_JOB)
+def cap_problem(draft: dict) -> str:
+    """Why the page does not run the draft's N ("" if it does): the field, this server's range for this kind
+    of run, and what the command line takes."""
+    n, cap = samples(draft), sample_cap(draft)
+    if n is None or n <= cap:
+        return ""
+    kind = "a reconstruction (every sample solved again)" if reconstructing(draft) else "a forward run"
+    return (f"Samples N: this server runs N from 1 to {cap:,} for {kind}; got {n:,}. The command line "
+            f"(python -m crashcalc montecarlo) runs up to {MAX_SAMPLES:,}.")
+
+
+def _n_help(draft: dict) -> str:
+    try:
+        cap = sample_cap(draft)
+    except jobs.SettingsError:
+        return f"1 to {MAX_SAMPLES:,}, drawn in chunks."
+    kind = "a reconstruction" if reconstructing(draft) else "a forward run"
+    return f"1 to {cap:,} on this server for {kind}, drawn in chunks; the command line runs up to {MAX_SAMPLES:,}."
 
 
 def _start(entry_id: str, key: str, outs: list[str], page: str) -> None:
@@ -223,56 +203,87 @@ def _start(entry_id: str, key: str, outs: list[str], page: str) -> None:
     if run_key(draft, outs) != key:
         session.flash("warning", "The case changed before the run started: press Run again.", "montecarlo")
         return
-    old = job()
-    if old is not None and old.running:
-        if old.key == key:
-            return                      # a second click on Run: the run goes on
-        old.cancel()
-    if stored(key) is None:
-        st.session_state[_JOB] = Job(key, json.loads(canonical_json(draft)), outs).start()
+    problem = cap_problem(draft)
+    if problem:                                  # the button is not shown then; a stale click is refused too
+        session.flash("error", plain(problem), "montecarlo")
+        return
+    try:
+        panel.submit(key, tasks.montecarlo, json.loads(canonical_json(draft)), list(outs))
+    except jobs.Busy as exc:
+        session.flash("warning", plain(str(exc)), "montecarlo")
+        return
+    st.session_state[_JUST_STARTED] = True
 
 
 def _cancel(page: str) -> None:
     navigation.note_commit(page)
-    current = job()
-    if current is not None:
-        current.cancel()
+    panel.cancel()
 
 
-def _progress(key: str, page: str) -> None:
-    """The running job's progress bar and Cancel button (a fragment: reruns itself every POLL s)."""
-    current = job()
-    if current is None or current.key != key or not current.running:
-        st.rerun()
-    fraction = min(current.done / max(current.total, 1), 1.0)
-    text = ("Cancelling\u2026" if current.stopping else
-            f"Monte Carlo: {current.done:,} of {current.total:,} samples evaluated")
-    st.progress(fraction, text=text)
-    st.button("Cancel", key="montecarlo_cancel", on_click=_cancel, args=(page,), disabled=current.stopping)
+def progress_text(status: jobs.Status, reconstruction: bool) -> str:
+    """The progress bar's text of a running Monte Carlo: samples of N in its pass."""
+    p = status.progress
+    if p.total <= 0:
+        return "Monte Carlo: starting\u2026"
+    verb = "solved" if reconstruction else "evaluated"
+    if p.step > 1:
+        return f"Monte Carlo, second pass for the exact percentiles: {p.done:,} of {p.total:,} samples"
+    return f"Monte Carlo: {p.done:,} of {p.total:,} samples {verb}"
+
+
+def ended_text(status: jobs.Status) -> str:
+    """What became of a run that gave no result (cancelled, stopped or failed), for the page."""
+    p = status.progress
+    where = (f" in the second pass for the exact percentiles, after {p.done:,} of {p.total:,} samples"
+             if p.step > 1 else f" after {p.done:,} of {p.total:,} samples" if p.total else "")
+    if status.state == "timed_out":
+        return (f"Stopped{where}: a run may take at most {status.budget:,.0f} s on this server. Fewer samples "
+                "finish sooner; the command line has no such limit.")
+    if status.reason == "session":
+        return f"Stopped{where}: this tab's connection to the server was lost."
+    return f"Cancelled{where}: no results."
 
 
 def run_panel(form: Form, outs: list[str]):
-    """Run button, progress or results; returns the result shown (None while there is none)."""
+    """Run button, the job's place in the queue or its progress, or the results; returns the result shown
+    (None while there is none)."""
     draft = form.entry.draft
     key = run_key(draft, outs)
-    current = job()
-    if current is not None and current.running and current.key != key:
-        current.cancel()                # its inputs are no longer those on screen
+    problem = panel.settings_error()
+    if problem:
+        st.error(plain(problem))
+        return None
     result = stored(key)
     if result is not None:
         return result
-    if current is not None and current.key == key and current.running:
-        st.fragment(_progress, run_every=POLL)(key, form.page)
+    current = panel.status()
+    if current is not None and current.active and current.key != key and current.key.startswith(f"{KIND}:"):
+        panel.cancel()                  # a run of inputs no longer those on screen
+        current = None
+    elif current is not None and current.key != key:
+        current = None
+    if current is not None and current.active:
+        current = panel.wait(FIRST_WAIT) if st.session_state.pop(_JUST_STARTED, False) else current
+        if current is not None and current.state == "done" and stored(key) is not None:
+            return stored(key)
+    if current is not None and current.active:
+        recon = reconstructing(draft)
+        panel.progress_panel(current, lambda s: progress_text(s, recon), on_cancel=_cancel, args=(form.page,),
+                             cancel_key="montecarlo_cancel")
+        return None
+    problem = cap_problem(draft)
+    if problem:
+        st.error(plain(problem))
         return None
     st.button("Run the Monte Carlo", type="primary", key="montecarlo_run", on_click=_start,
               args=(form.entry.id, key, outs, form.page), disabled=not outs,
-              help="Runs in the background: the page stays usable, and Cancel stops it.")
+              help="Runs as a job on the server (it may wait for a free worker): the page stays usable, and "
+                   "Cancel stops it.")
     session.show_flash("montecarlo")
-    if current is not None and current.key == key:
-        if current.state == "cancelled":
-            st.warning(f"Cancelled after {current.done:,} of {current.total:,} samples: no results.")
-        elif current.state == "failed":
-            st.error(f"**The Monte Carlo run stopped.** {plain(current.error)}")
+    if current is not None and current.state in ("cancelled", "timed_out"):
+        st.warning(ended_text(current))
+    elif current is not None and current.state == "failed":
+        st.error(f"**The Monte Carlo run stopped.** {plain(current.error)}")
     return None
 
 

@@ -2,13 +2,16 @@
 impact center moved along a straight line on a vehicle (the article's Example 1 -> Example 2); the sweep
 cached on what it evaluates; its figure, table and CSV.
 
-The engine is :func:`crashcalc.sweep.sweep` (vectorized, chunked). The sweep's settings are the page's,
-kept for the session per sheet and unit system; they are not part of the case (the case is what is swept).
+The engine is :func:`crashcalc.sweep.sweep` (vectorized, chunked), through
+:func:`workbench.jobs.tasks.sweep_plan`. A sweep of at most :data:`SYNC_POINTS` points is computed in the
+script's thread (some milliseconds) and cached on the case and the plan; a larger one runs as a job on the
+server's executor (:mod:`workbench.jobs`), its result kept by the same key and shared by the sessions, with a
+progress bar and Cancel while it runs. The sweep's settings are the page's, kept for the session per sheet
+and unit system; they are not part of the case (the case is what is swept).
 """
 
 from __future__ import annotations
 
-import copy
 import json
 from dataclasses import dataclass
 
@@ -21,7 +24,8 @@ from crashcalc.checks import CHECKS, CollisionError
 from crashcalc.geometry import cosd, sind
 from crashcalc.units import convert
 
-from . import analysis, navigation, plots, session, sheet_choice
+from . import analysis, jobs, navigation, plots, session, sheet_choice
+from .jobs import panel, tasks
 from .text import plain
 from .widgets import Form
 from .workspace import canonical_json
@@ -30,6 +34,14 @@ MODES = {"one": "One input (curves)", "two": "Two inputs (heat map)", "line": "C
 #: Most steps of an axis, and most points of a grid, that the page offers.
 MAX_STEPS = 2001
 MAX_GRID = 251
+#: Most points of a sweep computed in the script's thread (about 10 ms: a 100 x 100 PIM grid took 9 ms,
+#: benchmarks/README.md); a larger one is a job on the server's executor, with progress and Cancel (the
+#: largest, 251 x 251 PIM points, took 43 ms on an idle core).
+SYNC_POINTS = 10_000
+#: Seconds a page waits for its new sweep job before it shows the job's panel (most end sooner).
+FIRST_WAIT = 0.5
+#: The first word of a sweep job's key.
+KIND = "sweep"
 #: The article's impact centers of vehicle 2: Example 1 (Fig. 8), C 2.6 ft left of the CG, and Example 2
 #: (Fig. 10), C over the rear wheel, as (distance d [ft], angle phi [deg]) from the CG.
 EXAMPLE1_C, EXAMPLE2_C = (2.6, 90.0), (6.9, 159.4)
@@ -250,43 +262,101 @@ class Swept:
     error: str = ""
 
 
-def _line_case(draft: dict, line: tuple) -> tuple[dict, list]:
-    vehicle, f0, l0, f1, l1, steps = line
-    case = copy.deepcopy(draft)
-    veh = case["vehicles"][vehicle]
-    for key in ("impact_distance", "impact_angle"):
-        veh.pop(key, None)
-    veh["impact_point"] = [f0, l0]
-    base = f"vehicles.{vehicle}.impact_point"
-    return case, [sweep.axis(f"{base}.0", f0, f1, steps, link={f"{base}.1": (l0, l1)})]
+def _failure(field: str, message: str, text: str) -> Swept:
+    label = analysis.input_label(field) if field else ""
+    return Swept(error=f"{label}: {message}" if label and label != field else text)
 
 
 @st.cache_resource(max_entries=64, show_spinner=False)
 def _sweep_json(draft_text: str, plan_text: str) -> Swept:
-    draft = json.loads(draft_text)
-    mode, axes, line, outputs = json.loads(plan_text)
     try:
-        if mode == "line":
-            case, ax = _line_case(draft, line)
-        else:
-            case, ax = draft, [sweep.axis(p, lo, hi, n) for p, lo, hi, n in axes]
-        table = sweep.sweep(case, ax, outputs)
+        table, x = tasks.sweep_plan(json.loads(draft_text), json.loads(plan_text))
     except (cs.InputError, CollisionError, ValueError) as exc:
-        field = getattr(exc, "field", "")
-        label = analysis.input_label(field) if field else ""
-        message = getattr(exc, "message", str(exc))
-        return Swept(error=f"{label}: {message}" if label and label != field else str(exc))
-    x = ()
-    if mode == "line":
-        _, f0, l0, _, _, _ = line
-        base = f"vehicles.{line[0]}.impact_point"
-        x = tuple(np.hypot(table.data[f"{base}.0"] - f0, table.data[f"{base}.1"] - l0).tolist())
+        return _failure(getattr(exc, "field", ""), getattr(exc, "message", str(exc)), str(exc))
     return Swept(table, x)
 
 
 def evaluate(draft: dict, plan: Plan) -> Swept:
-    """The sweep of a (valid) draft, computed once per distinct case and plan."""
+    """The sweep of a (valid) draft in the script's thread, computed once per distinct case and plan (a
+    sweep of at most :data:`SYNC_POINTS` points)."""
     return _sweep_json(canonical_json(draft), plan.to_json())
+
+
+def points(plan: Plan) -> int:
+    """The points a plan evaluates [-]."""
+    return tasks.sweep_points(json.loads(plan.to_json()))
+
+
+def job_key(draft: dict, plan: Plan) -> str:
+    """What a sweep job's result depends on: the case and the plan."""
+    return f"{KIND}:" + json.dumps([canonical_json(draft), plan.to_json()], separators=(",", ":"))
+
+
+def _submit(key: str, draft_text: str, plan_text: str) -> str:
+    """Hand the sweep to the job executor; "" or why it could not (the queue is full)."""
+    try:
+        panel.submit(key, tasks.sweep_plan, json.loads(draft_text), json.loads(plan_text))
+    except jobs.Busy as exc:
+        return str(exc)
+    return ""
+
+
+def _run_again(key: str, draft_text: str, plan_text: str, page: str) -> None:
+    navigation.note_commit(page)
+    problem = _submit(key, draft_text, plan_text)
+    if problem:
+        session.flash("warning", plain(problem), "whatif")
+
+
+def _cancel(page: str) -> None:
+    navigation.note_commit(page)
+    panel.cancel()
+
+
+def progress_text(status: jobs.Status) -> str:
+    p = status.progress
+    return f"Sweep: {p.done:,} of {p.total:,} points evaluated" if p.total else "Sweep: starting\u2026"
+
+
+def swept(form: Form, plan: Plan) -> Swept | None:
+    """The sweep the page shows: at once for a small one; a large one as a job (None while it waits or runs,
+    the job's panel shown meanwhile)."""
+    draft = form.entry.draft
+    if points(plan) <= SYNC_POINTS:
+        return evaluate(draft, plan)
+    problem = panel.settings_error()
+    if problem:
+        return Swept(error=problem)
+    key, draft_text, plan_text = job_key(draft, plan), canonical_json(draft), plan.to_json()
+    if (done := panel.result(key)) is not None:
+        return Swept(*done)
+    current = panel.status()
+    if current is None or current.key != key or current.state == "done":     # (done: its result since dropped)
+        if current is not None and current.active and not current.key.startswith(f"{KIND}:"):
+            st.info("This session's Monte Carlo is running (Uncertainty page): a session runs one job at a time. "
+                    "The sweep starts when you press the button below, which stops the Monte Carlo.")
+            st.button("Stop the Monte Carlo and sweep", key="whatif_run", on_click=_run_again,
+                      args=(key, draft_text, plan_text, form.page))
+            return None
+        problem = _submit(key, draft_text, plan_text)
+        if problem:
+            st.warning(plain(problem))
+            return None
+        current = panel.wait(FIRST_WAIT)
+        if (done := panel.result(key)) is not None:
+            return Swept(*done)
+    if current.active:
+        panel.progress_panel(current, progress_text, on_cancel=_cancel, args=(form.page,), cancel_key="whatif_cancel")
+        return None
+    if current.state == "failed":
+        return _failure(current.field, current.message, current.error)
+    session.show_flash("whatif")
+    st.warning(f"The sweep of {points(plan):,} points was "
+               + ("stopped: it ran for longer than a job may on this server." if current.state == "timed_out"
+                  else "cancelled."))
+    st.button("Run the sweep", key="whatif_run", type="primary", on_click=_run_again,
+              args=(key, draft_text, plan_text, form.page))
+    return None
 
 
 # ------------------------------------------------------------------ results --
@@ -324,10 +394,16 @@ def frame(swept: Swept, plan: Plan, method: str, system: str):
 
 
 def show(form: Form, plan: Plan) -> None:
-    swept = evaluate(form.entry.draft, plan)
-    if swept.table is None:
-        st.error(f"**No sweep.** {plain(swept.error)}")
+    shown = swept(form, plan)
+    if shown is None:
         return
+    if shown.table is None:
+        st.error(f"**No sweep.** {plain(shown.error)}")
+        return
+    _show(form, plan, shown)
+
+
+def _show(form: Form, plan: Plan, swept: Swept) -> None:
     table, method, system = swept.table, form.sheet, form.system
     invalid = int(np.count_nonzero(~table.data["valid"]))
     if plan.mode == "two":

@@ -54,3 +54,22 @@ def drawn(monkeypatch) -> Drawn:
     monkeypatch.setattr(ui, "draw_figure", counting)
     monkeypatch.setattr(helper.Helper, "submit", submitting)
     return kinds
+
+
+#: The app tests' job executor: one worker process, one job at a time (so that a second session waits in
+#: the queue), a page cap on N of 10^7 (a run long enough to be seen running and cancelled; the tests of
+#: the server's default caps set those).
+APP_JOBS = dict(workers=1, running=1, queue=4, seconds=120.0, max_samples=10_000_000,
+                max_samples_reconstruction=10_000)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def app_jobs():
+    """The server's job manager during the app tests (:data:`APP_JOBS`), stopped at their end."""
+    from workbench import jobs
+
+    manager = jobs.Manager(jobs.Settings(**APP_JOBS))
+    old = jobs.install(manager)
+    yield manager
+    jobs.install(old)
+    manager.shutdown()

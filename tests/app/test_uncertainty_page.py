@@ -1,19 +1,23 @@
 """Uncertainty page through AppTest: the Monte Carlo of Example 1 continued over the drag factors and of
-Example 2 reconstructed, against crashcalc.montecarlo called directly; the run in its thread, its progress,
-Cancel, the results cached on the case; bad blocks; the samples downloads."""
+Example 2 reconstructed, against crashcalc.montecarlo called directly; the run as a job (its progress
+counted per pass, its place in the queue while another session's job runs, Cancel), the results kept by
+the run's key; the server's cap on N (a link carrying a larger N starts nothing); bad blocks; the samples
+downloads."""
 
 from __future__ import annotations
 
 import io
 import json
+import time
 
 import pandas as pd
 import pytest
 
 from crashcalc import montecarlo
 from tests.app.analysis_helpers import edited, open_analysis, preset, same_texts, shown_table, text_of
-from tests.app.helpers import case_of, errors, run, warnings, workspace
-from workbench import uncertainty
+from tests.app.helpers import case_of, errors, run, start, warnings, workspace
+from workbench import jobs, link, uncertainty
+from workbench.jobs import panel, tasks
 from workbench.text import plain
 
 EXAMPLE1 = "Example 1 continued, drag factors uncertain"
@@ -21,18 +25,30 @@ EXAMPLE2 = "Example 2 reconstructed, evidence uncertain"
 
 
 @pytest.fixture(autouse=True)
-def no_stored_results():
-    """Each test starts with no run made (the store is shared by the sessions of a server)."""
-    uncertainty._STORE.clear()
+def no_stored_results(app_jobs):
+    """Each test starts with no run made (the results are shared by the sessions of a server)."""
+    app_jobs.forget()
     yield
-    uncertainty._STORE.clear()
+    for owner in list(app_jobs._tickets):
+        app_jobs.cancel(owner)
+    app_jobs.forget()
+
+
+@pytest.fixture
+def default_caps(monkeypatch, app_jobs):
+    """The server's default caps on N (10^6 forward, 10^4 a reconstruction) for the page."""
+    monkeypatch.setattr(jobs, "_SETTINGS", jobs.Settings(workers=1, running=1))
+
+
+def owner(at) -> str:
+    """The session's owner token of its jobs ("" before the page asked for one)."""
+    return at.session_state[panel.OWNER] if panel.OWNER in at.session_state else ""
 
 
 def finish(at):
     """Wait for the session's run to end, then rerun the page (as the progress fragment does)."""
-    job = at.session_state[uncertainty._JOB]
-    job.thread.join(timeout=300)
-    assert not job.thread.is_alive()
+    status = jobs.shared().wait(owner(at), timeout=300)
+    assert status is not None and not status.active, status
     return run(at)
 
 
@@ -81,7 +97,7 @@ def test_a_second_session_shows_the_stored_results_without_running():
     at = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1)
     finish(start_run(at))
     other = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1)
-    assert uncertainty._JOB not in other.session_state
+    assert jobs.shared().status(owner(other)) is None                        # no job of its own
     assert [t for t in other.table if "Mean" in t.value.columns]          # shown at once: the case's results
     assert not [b for b in other.button if b.key == "montecarlo_run"]
 
@@ -96,21 +112,97 @@ def test_results_are_those_of_the_inputs_on_screen():
     assert [t for t in at.table if "Mean" in t.value.columns]              # back: the stored results
 
 
-def test_progress_bar_and_cancel():
+def progress_texts(at) -> list[str]:
+    return [p.proto.text for p in at.get("progress")]
+
+
+def test_progress_bar_counts_the_samples_of_n_and_cancel_stops_the_run():
     at = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1)
     edited(at, "colm", lambda c: c["uncertainty"].update(n=10_000_000))
     start_run(at)
-    job = at.session_state[uncertainty._JOB]
-    assert job.running or job.state == "cancelled"
-    assert at.get("progress"), "no progress bar while the run lasts"
+    status = jobs.shared().status(owner(at))
+    assert status.state == "running", status
+    for _ in range(100):                             # until the worker has said how far it is
+        if jobs.shared().status(owner(at)).progress.total:
+            break
+        jobs.shared().wait(owner(at), 0.1)
+    run(at)
+    (text,) = progress_texts(at)
+    assert text.startswith("Monte Carlo: ") and text.endswith(" of 10,000,000 samples evaluated"), text
+    assert [b for b in at.button if b.key == "montecarlo_cancel"]
     at.button(key="montecarlo_cancel").click()
     run(at)
-    job.thread.join(timeout=120)
-    assert job.state == "cancelled" and job.done < job.total
+    status = jobs.shared().wait(owner(at), 10)
+    assert status.state == "cancelled" and 0 < status.progress.done < 10_000_000, status
     run(at)
-    assert any(w.startswith("Cancelled after") for w in warnings(at))
+    (warning,) = [w for w in warnings(at) if w.startswith("Cancelled")]
+    assert warning.startswith("Cancelled after ") and warning.endswith(" of 10,000,000 samples: no results.")
     assert not [t for t in at.table if "Mean" in t.value.columns]
     assert [b for b in at.button if b.key == "montecarlo_run"]
+    assert app_idle()
+
+
+def app_idle(within: float = 10.0) -> bool:
+    """The server runs no job (within ``within`` s)."""
+    deadline = time.monotonic() + within
+    while jobs.shared().counts()["running"]:
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.05)
+    return True
+
+
+def test_a_second_session_waits_in_the_queue_with_its_place_shown():
+    first = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1)
+    edited(first, "colm", lambda c: c["uncertainty"].update(n=10_000_000))
+    start_run(first)
+    second = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1)
+    edited(second, "colm", lambda c: c["uncertainty"].update(n=3000))
+    start_run(second)
+    assert jobs.shared().status(owner(second)).state == "queued"
+    (text,) = progress_texts(second)
+    assert text == "Waiting for a free worker: next to run (1 of at most 1 jobs running on this server, 1 waiting)"
+    assert [b for b in second.button if b.key == "montecarlo_cancel"]
+    first.button(key="montecarlo_cancel").click()
+    run(first)
+    finish(second)
+    assert [t for t in second.table if "Mean" in t.value.columns]      # its run ran once the slot was free
+    assert jobs.shared().status(owner(first)).state == "cancelled"
+
+
+def test_a_run_above_the_servers_cap_is_refused_naming_the_field_and_range(default_caps):
+    at = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1)
+    edited(at, "colm", lambda c: c["uncertainty"].update(n=1_000_001))
+    (message,) = [e for e in errors(at) if "Samples N" in e]
+    assert message == ("Samples N: this server runs N from 1 to 1,000,000 for a forward run; got 1,000,001. The "
+                       "command line (python -m crashcalc montecarlo) runs up to 10,000,000.")
+    assert not [b for b in at.button if b.key == "montecarlo_run"]
+    assert any(c.value.startswith(":red[This server runs N from 1 to 1,000,000") for c in at.caption)
+    edited(at, "colm", lambda c: c["uncertainty"].update(n=1_000_000))
+    assert [b for b in at.button if b.key == "montecarlo_run"] and not errors(at)
+
+
+def test_a_reconstruction_is_capped_lower(default_caps):
+    at = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE2)
+    edited(at, "pim", lambda c: c["uncertainty"].update(n=10_001))
+    (message,) = [e for e in errors(at) if "Samples N" in e]
+    assert "from 1 to 10,000 for a reconstruction (every sample solved again); got 10,001" in message
+    assert not [b for b in at.button if b.key == "montecarlo_run"]
+
+
+def test_a_link_carrying_n_of_ten_million_starts_no_job(default_caps):
+    case = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1).session_state["workspace"].draft("colm")
+    case = json.loads(json.dumps(case))
+    case["uncertainty"]["n"] = 10_000_000
+    at = start("pages/uncertainty.py", query=link.query_params_for({"colm": case}, "US")[0])
+    if at.button_group(key="analysis_sheet:uncertainty").value != "colm":
+        at.button_group(key="analysis_sheet:uncertainty").set_value("colm")
+        run(at)
+    assert case_of(at, "colm")["uncertainty"]["n"] == 10_000_000
+    assert any("this server runs N from 1 to 1,000,000" in e for e in errors(at)), errors(at)
+    assert not [b for b in at.button if b.key == "montecarlo_run"]
+    assert jobs.shared().status(owner(at)) is None
+    assert jobs.shared().counts()["running"] == jobs.shared().counts()["queued"] == 0
 
 
 def test_brach2007_example2_reconstructed_montecarlo_of_the_unknowns():
@@ -149,9 +241,11 @@ def test_a_bad_block_is_an_error_naming_the_field(change, field):
 def test_a_run_that_fails_says_why_naming_the_field():
     at = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1)
     case = case_of(at, "colm")
-    job = uncertainty.Job("k", case, ["velocity.0.0"]).start()          # not a COLM result
-    job.thread.join(timeout=60)
-    assert job.state == "failed" and job.error.startswith("velocity.0.0:")
+    manager = jobs.shared()
+    manager.submit("a test", "k", tasks.montecarlo, case, ["velocity.0.0"])          # not a COLM result
+    status = manager.wait("a test", 60)
+    assert status.state == "failed" and status.error.startswith("velocity.0.0:"), status
+    assert status.field == "velocity.0.0"
 
 
 def test_samples_download_as_csv_and_parquet(deferred):

@@ -1,6 +1,8 @@
 """What-if page through AppTest: the article's Example 1 -> Example 2 curve (C along vehicle 2's side, its
 ends at Figs. 8 and 10), one-input curves and two-input heat maps against crashcalc.sweep called directly,
-ranges outside an input's valid range, the CSV."""
+ranges outside an input's valid range, the CSV; a large grid as a job of the server's executor (the same
+table, its place in the queue behind another session's job, Cancel, and a session's Monte Carlo it does not
+stop unasked)."""
 
 from __future__ import annotations
 
@@ -11,12 +13,12 @@ import pandas as pd
 import pytest
 
 from crashcalc import sweep
-from tests.app.analysis_helpers import open_analysis, put_case
-from tests.app.helpers import case_of, errors, load_example, run, set_units
+from tests.app.analysis_helpers import edited, open_analysis, preset, put_case
+from tests.app.helpers import case_of, errors, load_example, open_page, run, set_units, warnings
 from tests.article import FIG8, FIG10
 from tests.helpers import matches_printed
-from workbench import export
-from workbench import whatif
+from workbench import export, jobs, whatif
+from workbench.jobs import panel
 
 
 def table_shown(at) -> pd.DataFrame:
@@ -134,3 +136,98 @@ def test_a_case_that_is_not_a_collision_is_refused_not_swept():
     case["crush_angle"] = 180.0                                   # n points from vehicle 2 into vehicle 1
     put_case(at, "pim", case)
     assert any("cannot be solved" in e for e in errors(at)) and not at.image and not at.dataframe
+
+
+# ------------------------------------------------------------------ large sweeps: jobs --
+
+@pytest.fixture
+def no_jobs(app_jobs):
+    """No stored results nor jobs before and after (the executor is the server's, shared by the tests)."""
+    app_jobs.forget()
+    yield app_jobs
+    for owner in list(app_jobs._tickets):
+        app_jobs.cancel(owner)
+    app_jobs.forget()
+
+
+def owner(at) -> str:
+    return at.session_state[panel.OWNER] if panel.OWNER in at.session_state else ""
+
+
+def large_grid(at, steps: int = whatif.MAX_GRID):
+    """The PIM sheet's two-input grid at ``steps`` x ``steps`` points."""
+    if at.button_group(key="analysis_sheet:whatif").value != "pim":
+        at.button_group(key="analysis_sheet:whatif").set_value("pim")
+        run(at)
+    at.button_group(key="whatif:pim:US:mode").set_value("two")
+    run(at)
+    at.number_input(key="whatif:pim:US:a.steps.two").set_value(steps)
+    at.number_input(key="whatif:pim:US:b.steps.two").set_value(steps)
+    return run(at)
+
+
+def until_done(at):
+    status = jobs.shared().wait(owner(at), 120)
+    assert status is not None and not status.active, status
+    return run(at)
+
+
+def long_montecarlo(at):
+    """Start a Monte Carlo of 10^7 samples in the session (it runs for many seconds)."""
+    preset(open_page(at, "pages/uncertainty.py"), "uncertainty", "Example 1 continued, drag factors uncertain")
+    edited(at, "colm", lambda c: c["uncertainty"].update(n=10_000_000))
+    at.button(key="montecarlo_run").click()
+    run(at)
+    assert jobs.shared().status(owner(at)).state == "running"
+    return at
+
+
+def test_a_large_grid_is_a_job_with_the_table_of_crashcalc(no_jobs):
+    assert 251 * 251 > whatif.SYNC_POINTS >= 31 * 31
+    at = large_grid(open_analysis("whatif"))
+    assert jobs.shared().status(owner(at)).key.startswith("sweep:")        # not computed in the script
+    if not at.dataframe:
+        until_done(at)
+    assert not errors(at) and len(at.image) == 1
+    frame = table_shown(at)
+    assert len(frame) == 251 * 251
+    case = case_of(at, "pim")
+    direct = sweep.sweep(case, [sweep.axis("restitution", 0.0, 1.0, 251),
+                                sweep.axis("impulse_ratio_pct", 50.0, 150.0, 251)], sweep.DEFAULT_OUTPUTS["pim"])
+    assert np.array_equal(column(frame, "Loss (total)"), direct.data["energy.loss"], equal_nan=True)
+    again = large_grid(open_analysis("whatif"))                         # another session: the stored result
+    assert len(table_shown(again)) == 251 * 251 and jobs.shared().status(owner(again)) is None      # no job
+
+
+def test_a_large_grid_waits_behind_another_sessions_job_and_cancel_stops_it(no_jobs):
+    other = long_montecarlo(open_analysis("uncertainty"))
+    at = large_grid(open_analysis("whatif"))
+    assert jobs.shared().status(owner(at)).state == "queued"
+    (bar,) = at.get("progress")
+    assert bar.proto.text.startswith("Waiting for a free worker: next to run")
+    assert not at.dataframe and not at.image
+    at.button(key="whatif_cancel").click()
+    run(at)
+    assert jobs.shared().status(owner(at)).state == "cancelled"
+    assert any(w == "The sweep of 63,001 points was cancelled." for w in warnings(at)), warnings(at)
+    other.button(key="montecarlo_cancel").click()
+    run(other)
+    at.button(key="whatif_run").click()
+    run(at)
+    if not at.dataframe:
+        until_done(at)
+    assert len(table_shown(at)) == 251 * 251
+
+
+def test_a_large_grid_does_not_stop_the_sessions_monte_carlo_unasked(no_jobs):
+    at = long_montecarlo(open_analysis("uncertainty"))
+    large_grid(open_page(at, "pages/whatif.py"))
+    assert any("This session's Monte Carlo is running" in i.value for i in at.info)
+    assert jobs.shared().status(owner(at)).key.startswith("montecarlo:")
+    assert jobs.shared().status(owner(at)).state == "running"
+    at.button(key="whatif_run").click()
+    run(at)
+    if not at.dataframe:
+        until_done(at)
+    assert len(table_shown(at)) == 251 * 251
+    assert jobs.shared().status(owner(at)).key.startswith("sweep:")        # the Monte Carlo was left
