@@ -5,8 +5,11 @@ matplotlib, pint's unit registry and crashcalc (benchmarks/README.md, "App
 responsiveness"). Importing them here, before the server starts listening,
 moves that second out of the first page load; so does :func:`warm` (the
 default example solved, tabled and drawn once, the heap frozen, inspect's
-module cache filled). Nothing else differs from
-``streamlit run``: the modules imported here are the ones app.py imports.
+module cache filled). The job executor's worker processes are started here too,
+before the server's threads, and warm up while it starts (its settings checked
+first: a setting that is not valid is one line and exit status 2, the server
+not started). Nothing else differs from ``streamlit run``: the modules imported
+here are the ones app.py imports.
 
     .venv/bin/python scripts/serve.py --server.port 8600
 """
@@ -35,10 +38,11 @@ PRELOAD = (
 def warm() -> None:
     """Before the server listens: the first uses that the first visitor's page load would otherwise
     wait for (about 0.1-0.4 s of the cold load, benchmarks/README.md "First page load")."""
-    from workbench import runtime
+    from workbench import jobs, runtime
     from workbench.plots import helper
 
     helper.shared().start()            # the drawing helper warms up in its own process, meanwhile
+    jobs.shared().start()              # the job workers too (the sessions are watched from the first run on)
     runtime.warm_up()                  # the default example solved, tabled (Arrow) and drawn once
     import streamlit.web.bootstrap  # noqa: F401 -- the server's own modules, before the freeze
 
@@ -54,6 +58,14 @@ def warm() -> None:
 
 def main(argv: list[str]) -> int:
     sys.path.insert(0, str(ROOT))
+    from workbench import jobs
+
+    try:
+        settings = jobs.settings()
+    except jobs.SettingsError as exc:
+        print(f"serve.py: {exc} (docs/deployment.md)", file=sys.stderr)
+        return 2
+    print(f"serve.py: {settings.describe()}", file=sys.stderr)
     for name in PRELOAD:
         importlib.import_module(name)
     try:

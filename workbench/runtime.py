@@ -3,6 +3,10 @@
 * matplotlib's Agg backend: no GUI backend on a server (the figures have their own Agg canvas anyway).
 * the drawing helper (:mod:`workbench.plots.helper`): a process that draws a page's diagram while the page's
   thread shows the rest, started here (it is ready about 1 s later).
+* the job executor (:mod:`workbench.jobs`): its worker processes (Monte Carlo runs, large sweeps) started
+  and warmed up here, in a thread of their own, so that the first visitor's page does not wait for them
+  nor the first job for their imports; the manager then watches the sessions (a closed tab stops its job).
+  A server setting that is not valid is logged here and said on the pages that run jobs.
 * ``gc.freeze()``: what is imported by the first run (Streamlit, pandas, matplotlib, pint's registry,
   crashcalc: about 190,000 objects) lives as long as the server. Freezing it puts it out of the garbage
   collector's reach, so the full collection Streamlit makes after every script run scans only what the
@@ -17,8 +21,11 @@ process (no Streamlit involved).
 from __future__ import annotations
 
 import gc
+import logging
+import threading
 
 _DONE = False
+_LOG = logging.getLogger(__name__)
 
 
 def setup() -> None:
@@ -32,11 +39,24 @@ def setup() -> None:
     import pandas  # noqa: F401 -- imported before the freeze, with the rest of what every run uses
 
     from workbench import diagrams, export, plots, sheets  # noqa: F401
+    from workbench.jobs import panel
     from workbench.plots import helper
 
     helper.shared().start()         # a second process that draws the diagrams (returns at once)
+    threading.Thread(target=start_jobs, args=(panel,), name="crashcalc-jobs-start", daemon=True).start()
     gc.freeze()
     _DONE = True
+
+
+def start_jobs(panel) -> None:
+    """Start the server's job executor (its processes warm up meanwhile), watching the sessions; a setting
+    that is not valid is logged (the pages say it where a job would run)."""
+    from workbench import jobs
+
+    try:
+        panel.manager()
+    except jobs.SettingsError as exc:
+        _LOG.error("crashcalc jobs: %s (docs/deployment.md)", exc)
 
 
 def warm_up() -> None:

@@ -216,13 +216,20 @@ class Manager:
         """Start the backend (the local pool's processes warm up meanwhile) and the manager's thread;
         later calls do nothing. A backend that cannot start is said by every job's failure."""
         with self._lock:
-            if self._thread is not None:
+            if self._thread is not None or self._stopping:
                 return self
-            self._stopping = False
             self._thread = threading.Thread(target=self._loop, name="crashcalc-jobs", daemon=True)
         self._start_backend()
-        self._thread.start()
+        with self._lock:
+            if not self._stopping:
+                self._thread.start()
         return self
+
+    @property
+    def started(self) -> bool:
+        """Whether :meth:`start` was called (and not :meth:`shutdown` since)."""
+        thread = self._thread
+        return thread is not None and thread.is_alive()
 
     def _start_backend(self) -> bool:
         try:
@@ -244,7 +251,7 @@ class Manager:
                     self._leave(ticket, SHUTDOWN)
             self._changed.notify_all()
             thread, self._thread = self._thread, None
-        if thread is not None:
+        if thread is not None and thread.ident is not None:
             thread.join(timeout=2 * self.tick + 1)
         if backend:
             self.backend.shutdown()
