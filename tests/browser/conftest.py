@@ -23,6 +23,26 @@ def server():
         yield srv
 
 
+#: The job settings of :func:`jobs_server`: one job at a time (a second session waits in the queue), the
+#: page's cap on N raised to the case format's 10^7 (a run long enough to be watched and cancelled).
+JOB_SETTINGS = {"CRASHCALC_JOB_WORKERS": "1", "CRASHCALC_JOBS_RUNNING": "1", "CRASHCALC_JOB_QUEUE": "4",
+                "CRASHCALC_MAX_SAMPLES": "10000000"}
+
+
+@pytest.fixture(scope="session")
+def jobs_server():
+    """An app server of its own whose job executor runs one job at a time (:data:`JOB_SETTINGS`)."""
+    srv = harness.StreamlitServer()
+    with pytest.MonkeyPatch.context() as mp:        # the server's environment only, not this process's
+        for name, value in JOB_SETTINGS.items():
+            mp.setenv(name, value)
+        srv.start()
+    try:
+        yield srv
+    finally:
+        srv.stop()
+
+
 @pytest.fixture
 def fresh_server():
     """An app server of its own (for what only happens on a server's first run)."""
@@ -83,3 +103,12 @@ def no_server_traceback(server):
     yield
     found = server.tracebacks(since=start)
     assert not found, "the app server printed a traceback:\n" + "\n".join(found)
+
+
+@pytest.fixture
+def no_jobs_server_traceback(jobs_server):
+    """Fail the test when :func:`jobs_server` printed a Python traceback while it ran."""
+    start = len(jobs_server.output())
+    yield
+    found = jobs_server.tracebacks(since=start)
+    assert not found, "the jobs server printed a traceback:\n" + "\n".join(found)

@@ -52,8 +52,8 @@ def open_uncertainty_example(page, server) -> None:
     press(page, "Example 1 continued, drag factors uncertain")
 
 
-def test_montecarlo_shows_a_moving_progress_bar_then_its_histograms(page, server):
-    open_uncertainty_example(page, server)
+def test_montecarlo_shows_a_moving_progress_bar_then_its_histograms(page, jobs_server):
+    open_uncertainty_example(page, jobs_server)        # (its page runs N up to 10^7)
     set_samples(page, 3_000_000)
     page.get_by_role("button", name="Run the Monte Carlo").click()
     bar = page.locator(PROGRESS)
@@ -77,8 +77,8 @@ def test_montecarlo_shows_a_moving_progress_bar_then_its_histograms(page, server
     assert run[1][1] == "3,000,000" and run[2][1] == "2007"
 
 
-def test_cancel_stops_a_run(page, server):
-    open_uncertainty_example(page, server)
+def test_cancel_stops_a_run(page, jobs_server):
+    open_uncertainty_example(page, jobs_server)
     set_samples(page, 10_000_000)
     page.get_by_role("button", name="Run the Monte Carlo").click()
     page.locator(PROGRESS).wait_for(state="visible", timeout=harness.RUN_TIMEOUT)
