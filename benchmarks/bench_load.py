@@ -20,9 +20,23 @@ the same example. Sessions alternate between the COLM sheet (drag factor f1)
 and the PIM sheet (distance d2 to C). Server memory (VmRSS of the server
 process(es), from /proc) is sampled every 0.5 s.
 
+**The attack** (``--attack``, issue 15): meanwhile one visitor's two tabs run the
+largest Monte Carlo runs the Uncertainty page allows, again and again with a new
+seed each time, as a browser does (Run, then the job panel's fragment rerun at
+the interval the server gives until the results show): a reconstruction at
+``CRASHCALC_MAX_SAMPLES_RECONSTRUCTION`` and a forward run at
+``CRASHCALC_MAX_SAMPLES``, read from the same environment as the server's. The
+attack starts ``--attack-lead`` s before the class, whose reruns are measured as
+above; when the class has left, the attacker's tabs close while one of their jobs
+runs, and the CPU of the server's process tree (the server, its job workers and
+their fork server, the drawing helper) is sampled every 0.5 s for ``--after`` s.
+Goal: rerun p95 <= 1 s with 10 sessions, and the tree under 10 % of a core within
+10 s of the close.
+
 Usage::
 
     .venv/bin/python benchmarks/bench_load.py                       # 20 sessions, 60 s of reruns
+    .venv/bin/python benchmarks/bench_load.py --attack --sessions 10 --out benchmarks/results/load_attack.json
     .venv/bin/python benchmarks/bench_load.py --sessions 1 --duration 30
     .venv/bin/python benchmarks/bench_load.py --reruns 1000 --sessions 20   # memory over 1,000 reruns
     .venv/bin/python benchmarks/bench_load.py --url http://127.0.0.1:8080 --pids 123,124   # a running server
@@ -121,12 +135,20 @@ def http_get(url: str, headers: dict | None = None) -> tuple[bytes, list[str]]:
 class Session:
     """One simulated user on one page (see the module docstring)."""
 
+    #: Whether a run must show a diagram and an edit must change the results tables (the worksheet pages).
+    checks = True
+
     def __init__(self, base: str, page: str, index: int):
         self.base, self.page, self.index = base, page, index
         self.ws, self.page_hash, self.cookies = None, "", {}
         self.ids: dict[str, str] = {}           # case path -> widget id of its number field
+        self.ints: set[str] = set()             # number fields of whole numbers (sent as int_value)
+        self.buttons: dict[str, str] = {}       # button key -> widget id
         self.images: list[str] = []
         self.tables = b""                       # the results tables of the last run (their serialized protos)
+        self.progress: list[str] = []           # the progress bars' texts of the last run
+        self.alerts: list[str] = []             # the alerts' texts of the last run
+        self.fragments: dict[str, float] = {}   # fragment id -> seconds between its reruns (st.fragment(run_every))
         self.errors: list[str] = []
 
     @property
@@ -142,8 +164,9 @@ class Session:
                 self.cookies[name.strip()] = value.strip()
         return body
 
-    async def _run(self, widget_states=()) -> None:
-        """Send one rerun_script and read the ForwardMsgs until the run finishes."""
+    async def _run(self, widget_states=(), fragment_id: str = "") -> None:
+        """Send one rerun_script (of the fragment ``fragment_id``, if given) and read the ForwardMsgs until the
+        run finishes. ``widget_states``: (widget id, value) pairs; True presses a button."""
         from streamlit.proto.BackMsg_pb2 import BackMsg
         from streamlit.proto.ForwardMsg_pb2 import ForwardMsg
 
@@ -152,18 +175,34 @@ class Session:
         cs.query_string, cs.page_script_hash = "", self.page_hash
         if not self.page_hash:                # the default page (COLM) is the app's root address
             cs.page_name = "" if self.page == "colm" else self.page
+        if fragment_id:
+            cs.fragment_id, cs.is_auto_rerun = fragment_id, True
         cs.widget_states.SetInParent()
         for wid, value in widget_states:
             w = cs.widget_states.widgets.add()
-            w.id, w.double_value = wid, value
+            w.id = wid
+            if value is True:
+                w.trigger_value = True
+            elif wid in self.ints:
+                w.int_value = int(value)
+            else:
+                w.double_value = value
         await self.ws.send(msg.SerializeToString())
-        images, tables = [], []
+        images, tables, progress, alerts = [], [], [], []
+        full = not fragment_id                # a fragment's run may end in a full one (st.rerun)
         while True:
             fwd = ForwardMsg()
             fwd.ParseFromString(await self.ws.recv())
             kind = fwd.WhichOneof("type")
             if kind == "navigation":
                 self.page_hash = fwd.navigation.page_script_hash
+            elif kind == "new_session" and not fwd.metadata.run.fragment_ids:
+                self.fragments, full = {}, True   # a full run: the fragments it shows register again
+            elif kind == "stop_auto_rerun":
+                for fragment in fwd.stop_auto_rerun.fragment_ids:
+                    self.fragments.pop(fragment, None)
+            elif kind == "auto_rerun":
+                self.fragments[fwd.auto_rerun.fragment_id] = fwd.auto_rerun.interval
             elif kind == "delta" and fwd.delta.WhichOneof("type") == "new_element":
                 el = fwd.delta.new_element
                 what = el.WhichOneof("type")
@@ -171,6 +210,14 @@ class Session:
                     m = re.search(r"-in:[^:]+:\d+:(.+)$", el.number_input.id)
                     if m:
                         self.ids[m.group(1)] = el.number_input.id
+                        if el.number_input.data_type == el.number_input.INT:
+                            self.ints.add(el.number_input.id)
+                elif what == "button":
+                    self.buttons[el.button.id.split("-", 2)[-1]] = el.button.id      # $$ID-hash-key
+                elif what == "progress":
+                    progress.append(el.progress.text)
+                elif what == "alert":
+                    alerts.append(el.alert.body)
                 elif what == "imgs":
                     images += [i.url for i in el.imgs.imgs]
                 elif what == "table":
@@ -179,15 +226,19 @@ class Session:
                     self.errors.append(el.exception.message)
             elif kind == "script_finished":
                 if fwd.script_finished == ForwardMsg.FINISHED_EARLY_FOR_RERUN:     # a rerun follows at once
-                    images, tables = [], []
+                    images, tables, progress, alerts = [], [], [], []
                     continue
-                if fwd.script_finished != ForwardMsg.FINISHED_SUCCESSFULLY:
+                if fwd.script_finished not in (ForwardMsg.FINISHED_SUCCESSFULLY,
+                                               ForwardMsg.FINISHED_FRAGMENT_RUN_SUCCESSFULLY):
                     self.errors.append(f"script_finished {fwd.script_finished}")
                 break
-        if widget_states and b"".join(tables) == self.tables:
+        self.progress, self.alerts = progress, alerts
+        if not full:                          # a fragment's own run: the rest of the page is as it was
+            return
+        if self.checks and widget_states and b"".join(tables) == self.tables:
             self.errors.append("an edit left the results tables as they were")
         self.images, self.tables = images, b"".join(tables)
-        if not images:
+        if self.checks and not images:
             self.errors.append("a run showed no diagram")
 
     async def _fetch_images(self) -> None:
@@ -219,6 +270,138 @@ class Session:
     async def close(self) -> None:
         if self.ws is not None:
             await self.ws.close()
+
+
+#: The attacking visitor's two tabs: the Uncertainty page's example each runs, and whether it is a
+#: reconstruction (capped at CRASHCALC_MAX_SAMPLES_RECONSTRUCTION) or a forward run (CRASHCALC_MAX_SAMPLES).
+ATTACK = {"reconstruction": ("Example 2 reconstructed, evidence uncertain", True),
+          "forward": ("Example 1 continued, drag factors uncertain", False)}
+#: The attack's goal: after the attacker's tabs close, the server's process tree under 10 % of a core within 10 s.
+IDLE_CPU, IDLE_WITHIN_S = 0.10, 10.0
+
+
+class Attacker(Session):
+    """One tab of a visitor who runs the largest Monte Carlo the Uncertainty page allows, again and again
+    (a new seed each time), as a browser does: Run, then the job panel's fragment rerun at the interval the
+    server gave (``st.fragment(run_every=...)``) until the job ends and the page shows its results."""
+
+    checks = False
+
+    def __init__(self, base: str, kind: str, index: int, n: int):
+        super().__init__(base, "uncertainty", index)
+        self.kind, self.n = kind, n
+        self.runs: list[dict] = []
+
+    async def setup(self) -> None:
+        await self.load()
+        await self._run([(self.buttons[f"preset:uncertainty:{ATTACK[self.kind][0]}"], True)])
+        await self._run([(self.ids["uncertainty.n"], self.n)])
+
+    async def one(self, seed: int, stop: asyncio.Event) -> None:
+        """One run: a new seed, Run, the panel's refreshes until the job ends (or ``stop``)."""
+        await self._run([(self.ids["uncertainty.seed"], seed)])
+        t0 = time.perf_counter()
+        await self._run([(self.buttons["montecarlo_run"], True)])
+        waited = False
+        while self.fragments and not stop.is_set():
+            waited |= any(t.startswith("Waiting for a free worker") for t in self.progress)
+            fragment, every = next(iter(self.fragments.items()))
+            await asyncio.sleep(every)
+            await self._run(fragment_id=fragment)
+        if stop.is_set():
+            return
+        outcome = "results" if self.tables else "; ".join(self.alerts) or "nothing shown"
+        self.runs.append({"seconds": time.perf_counter() - t0, "waited_in_queue": waited, "outcome": outcome})
+
+
+def tree_cpu(root: int) -> dict[int, float]:
+    """User + system CPU time [s] of ``root`` and of every process descended from it (the job workers, their
+    fork server, the drawing helper), by pid."""
+    children: dict[int, list[int]] = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
+    out, todo = {}, [root]
+    while todo:
+        pid = todo.pop()
+        try:
+            out[pid] = cpu_s([pid])
+        except OSError:
+            continue
+        todo += children.get(pid, [])
+    return out
+
+
+def cpu_fraction(before: dict[int, float], after: dict[int, float], seconds: float) -> float:
+    """Cores used between two :func:`tree_cpu` samples (processes in both) [-]."""
+    return sum(max(0.0, after[p] - before[p]) for p in after if p in before) / seconds
+
+
+async def drive_attack(args, base: str, server_pid: int) -> dict:
+    """The attack scenario: two attacker tabs running the page's largest Monte Carlo runs throughout, the
+    class (``args.sessions`` editing sessions) measured as :func:`drive` measures them; then the class
+    leaves, the attacker's tabs close while a job runs, and the process tree's CPU is sampled every 0.5 s."""
+    sys.path.insert(0, str(args.root.resolve()))
+    from workbench.jobs.settings import Settings
+
+    settings = Settings.from_env()                 # the server's (the same environment)
+    attackers = [Attacker(base, kind, 100 + k, settings.sample_cap(recon))
+                 for k, (kind, (_, recon)) in enumerate(ATTACK.items())]
+    stop = asyncio.Event()
+    errors: list[str] = []
+
+    async def attack(a: Attacker) -> None:
+        try:
+            await a.setup()
+            seed = 1
+            while not stop.is_set():
+                seed += 1
+                await a.one(seed, stop)
+        except asyncio.CancelledError:
+            raise
+        except Exception as exc:  # noqa: BLE001 -- recorded
+            errors.append(f"attacker {a.kind}: {exc!r}")
+
+    running = [asyncio.create_task(attack(a)) for a in attackers]
+    await asyncio.sleep(args.attack_lead)
+    t_attack, cpu_attack0 = time.perf_counter(), tree_cpu(server_pid)
+    res = await drive(args, base, [server_pid])     # the class, while the attack goes on
+    during = cpu_fraction(cpu_attack0, tree_cpu(server_pid), time.perf_counter() - t_attack)
+    deadline = time.perf_counter() + 15             # close the tabs while a job of theirs runs
+    while time.perf_counter() < deadline and not any(a.fragments for a in attackers):
+        await asyncio.sleep(0.1)
+    await asyncio.sleep(0.5)
+    mid_job = [a.kind for a in attackers if a.fragments]
+    stop.set()
+    for task in running:
+        task.cancel()
+    await asyncio.gather(*running, return_exceptions=True)
+    for a in attackers:
+        await a.close()
+    t_close = time.perf_counter()
+    series, last, t_last = [], tree_cpu(server_pid), t_close
+    while time.perf_counter() - t_close < args.after:
+        await asyncio.sleep(0.5)
+        now, t_now = tree_cpu(server_pid), time.perf_counter()
+        series.append((t_now - t_close, cpu_fraction(last, now, t_now - t_last)))
+        last, t_last = now, t_now
+    below = next((t for k, (t, _) in enumerate(series) if all(f < IDLE_CPU for _, f in series[k:])), None)
+    for a in attackers:
+        errors.extend(f"attacker {a.kind}: {e}" for e in a.errors)
+    res["attack"] = {
+        "tabs": {a.kind: {"n": a.n, "runs": a.runs, "completed": sum(r["outcome"] == "results" for r in a.runs),
+                          "waited_in_queue": sum(r["waited_in_queue"] for r in a.runs),
+                          "run_s": summary([r["seconds"] for r in a.runs if r["outcome"] == "results"])}
+                 for a in attackers},
+        "closed_mid_job": mid_job, "tree_cpu_during_class": during, "cpu_after_close": series,
+        "below_idle_after_s": below, "idle_cpu": IDLE_CPU, "idle_within_s": IDLE_WITHIN_S,
+        "errors": errors, "settings": settings.describe()}
+    res["error_count"] += len(errors)
+    res["errors"] = (res["errors"] + errors)[:50]
+    return res
 
 
 async def drive(args, base: str, pids: list[int]) -> dict:
@@ -326,6 +509,21 @@ def markdown(res: dict) -> str:
                   f"after 20 % of the reruns, peak {m.get('peak', 0):.0f} MB, end {m.get('end', 0):.0f} MB"
                   + (f", slope {slope:+.2f} MB per 100 reruns" if slope is not None else "")
                   + f"; errors: {res['error_count']}."]
+    attack = res.get("attack")
+    if attack:
+        lines += ["", f"Attack: {attack['settings']}."]
+        for kind, tab in attack["tabs"].items():
+            r = tab["run_s"]
+            lines.append(f"- {kind} tab at N = {tab['n']:,}: {tab['completed']} runs completed, "
+                         f"{tab['waited_in_queue']} of {len(tab['runs'])} waited in the queue, run (Run to results, "
+                         f"the browser's refreshes included) median {f(r['median'])} s, max {f(r['max'])} s.")
+        cpu = ", ".join(f"{t:.1f} s: {100 * c:.0f} %" for t, c in attack["cpu_after_close"][:12])
+        below = attack["below_idle_after_s"]
+        lines.append(f"- server process tree: {100 * attack['tree_cpu_during_class']:.0f} % of a core during the class; "
+                     f"tabs closed mid-job ({', '.join(attack['closed_mid_job']) or 'none'}), then {cpu}; under "
+                     f"{100 * attack['idle_cpu']:.0f} % for good "
+                     + (f"{below:.1f} s after the close" if below is not None else "never in the window")
+                     + f" (target {attack['idle_within_s']:g} s).")
     return "\n".join(lines)
 
 
@@ -342,6 +540,11 @@ def main() -> None:
     ap.add_argument("--url", help="a running server (or proxy) instead of starting scripts/serve.py")
     ap.add_argument("--pids", help="with --url: the server processes whose memory and CPU are recorded")
     ap.add_argument("--warm", type=int, default=2, help="untimed sessions first, to warm the server (default 2)")
+    ap.add_argument("--attack", action="store_true",
+                    help="the attack scenario: a visitor's two tabs run the page's largest Monte Carlo runs meanwhile")
+    ap.add_argument("--attack-lead", type=float, default=5.0, help="seconds the attack runs before the class arrives")
+    ap.add_argument("--after", type=float, default=20.0,
+                    help="seconds the CPU is sampled after the attacker's tabs close (default 20)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--label", default="")
     ap.add_argument("--out", type=Path, default=RESULTS / "load.json")
@@ -371,8 +574,14 @@ def main() -> None:
         res = {"label": args.label, "commit": commit, "server": server,
                "date": time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()), "loadavg_start": list(os.getloadavg()),
                "config": {"sessions": args.sessions, "duration": args.duration, "reruns": args.reruns,
-                          "ramp": args.ramp, "think": list(args.think), "pages": args.pages, "warm": args.warm}}
-        res.update(asyncio.run(drive(args, base, pids)))
+                          "ramp": args.ramp, "think": list(args.think), "pages": args.pages, "warm": args.warm,
+                          "attack": args.attack}}
+        if args.attack:
+            if proc is None:
+                raise SystemExit("--attack needs the server this script starts (the process tree is measured)")
+            res.update(asyncio.run(drive_attack(args, base, proc.pid)))
+        else:
+            res.update(asyncio.run(drive(args, base, pids)))
         res["loadavg_end"] = list(os.getloadavg())
     finally:
         if proc is not None:

@@ -103,3 +103,19 @@ def test_bad_sweep_is_one_clear_error(name, call, message):
     with pytest.raises(ValueError) as exc:
         call()
     assert str(exc.value).startswith(message), str(exc.value)
+
+
+def test_progress_after_each_chunk_and_cancel():
+    case = cs.load(EXAMPLES / "pim_example2.json")
+    grid = [axis("restitution", 0.0, 1.0, 50), axis("impulse_ratio_pct", 50.0, 150.0, 20)]
+    seen = []
+    table = sweep(case, grid, ["energy.loss"], chunk=300, progress=lambda done, total: seen.append((done, total)))
+    assert seen == [(300, 1000), (600, 1000), (900, 1000), (1000, 1000)]
+    assert np.array_equal(table.data["energy.loss"], sweep(case, grid, ["energy.loss"]).data["energy.loss"])
+    from crashcalc.batch import Cancelled
+    from crashcalc.montecarlo import Cancelled as MonteCarloCancelled
+
+    asked = []
+    with pytest.raises(Cancelled):
+        sweep(case, grid, ["energy.loss"], chunk=300, cancel=lambda: asked.append(1) or len(asked) >= 2)
+    assert len(asked) == 2 and MonteCarloCancelled is Cancelled         # one class for every chunked run
