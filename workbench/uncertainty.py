@@ -257,13 +257,14 @@ def run_panel(form: Form, outs: list[str]):
     if result is not None:
         return result
     current = panel.status()
+    just_started = st.session_state.pop(_JUST_STARTED, False)
     if current is not None and current.active and current.key != key and current.key.startswith(f"{KIND}:"):
         panel.cancel()                  # a run of inputs no longer those on screen
         current = None
     elif current is not None and current.key != key:
         current = None
-    if current is not None and current.active:
-        current = panel.wait(FIRST_WAIT) if st.session_state.pop(_JUST_STARTED, False) else current
+    if current is not None and current.active and just_started:
+        current = panel.wait(FIRST_WAIT)
         if current is not None and current.state == "done" and stored(key) is not None:
             return stored(key)
     if current is not None and current.active:

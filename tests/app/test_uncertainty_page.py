@@ -161,7 +161,8 @@ def test_a_second_session_waits_in_the_queue_with_its_place_shown():
     start_run(second)
     assert jobs.shared().status(owner(second)).state == "queued"
     (text,) = progress_texts(second)
-    assert text == "Waiting for a free worker: next to run (1 of at most 1 jobs running on this server, 1 waiting)"
+    assert text == ("Waiting for a free worker: next to run (this server runs 1 job at a time: 1 running, "
+                    "1 waiting)")
     assert [b for b in second.button if b.key == "montecarlo_cancel"]
     first.button(key="montecarlo_cancel").click()
     run(first)

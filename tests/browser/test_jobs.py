@@ -84,8 +84,8 @@ def test_progress_queue_cancel_and_a_closed_tab(browser, jobs_server):
         assert seen == sorted(seen) and seen[-1] < 10_000_000, seen     # the bar moves, counting N, not 2 N
 
         run(second)                                                      # another tab: the slot is taken
-        assert bar_text(second) == ("Waiting for a free worker: next to run (1 of at most 1 jobs running on this "
-                                    "server, 1 waiting)")
+        assert bar_text(second) == ("Waiting for a free worker: next to run (this server runs 1 job at a time: "
+                                    "1 running, 1 waiting)")
         assert second.get_by_role("button", name="Cancel").is_visible()
 
         first.get_by_role("button", name="Cancel").click()               # the first run stops; the second starts

@@ -161,8 +161,8 @@ def test_a_full_queue_refuses_with_a_message(make):
     m.submit("b", "kb", jt.count, 2, 0.01)
     with pytest.raises(jobs.Busy) as err:
         m.submit("c", "kc", jt.count, 2, 0.01)
-    assert str(err.value) == ("The server is busy: 1 jobs are waiting for the 1 running (at most 1 at a time). "
-                              "Try again in a minute.")
+    assert str(err.value) == ("The server is busy: 1 job is waiting, the most it queues, for the 1 running (at "
+                              "most 1 at a time). Try again in a minute.")
     assert m.status("c") is None
     m.submit("b", "kb", jt.count, 2, 0.01)                  # joining a job takes no room
     m.cancel("a")

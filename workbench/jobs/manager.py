@@ -281,9 +281,10 @@ class Manager:
             if job is None:
                 waiting = len(self._queue) + 1 - max(0, self.settings.running - len(self._running))
                 if waiting > self.settings.queue:
-                    raise Busy(f"The server is busy: {len(self._queue):,} jobs are waiting for the "
-                               f"{len(self._running):,} running (at most {self.settings.running:,} at a time). "
-                               "Try again in a minute.")
+                    waiting = len(self._queue)
+                    raise Busy(f"The server is busy: {waiting:,} {'job is' if waiting == 1 else 'jobs are'} "
+                               f"waiting, the most it queues, for the {len(self._running):,} running (at most "
+                               f"{self.settings.running:,} at a time). Try again in a minute.")
                 job = _Job(next(self._ids), key, call, tuple(args), dict(kwargs))
                 self._queue.append(job)
                 self._live[key] = job

@@ -111,11 +111,24 @@ def ordinal(k: int) -> str:
     return f"{k}{suffix}"
 
 
+def jobs_text(k: int) -> str:
+    """``k`` jobs in words.
+
+    >>> jobs_text(1), jobs_text(3)
+    ('1 job', '3 jobs')
+    """
+    return f"{k:,} job" + ("" if k == 1 else "s")
+
+
 def queue_text(s: Status) -> str:
-    """A waiting job's line: its place in the queue and what runs meanwhile."""
+    """A waiting job's line: its place in the queue and what runs meanwhile.
+
+    >>> queue_text(Status("k", "queued", position=2, queued=3, running=1, cap=1))
+    'Waiting for a free worker: 2nd in the queue (this server runs 1 job at a time: 1 running, 3 waiting)'
+    """
     ahead = "next to run" if s.position == 1 else f"{ordinal(s.position)} in the queue"
-    return (f"Waiting for a free worker: {ahead} ({s.running:,} of at most {s.cap:,} jobs running on this "
-            f"server, {s.queued:,} waiting)")
+    return (f"Waiting for a free worker: {ahead} (this server runs {jobs_text(s.cap)} at a time: "
+            f"{s.running:,} running, {s.queued:,} waiting)")
 
 
 def budget_text(s: Status) -> str:
