@@ -120,9 +120,14 @@ def backend(name: str):
     if name == "pool":
         b = ProcessBackend(1)
         return b, lambda: b.shutdown()
+    import dask
     from distributed import Client, LocalCluster
 
-    cluster = LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None)
+    # dask's nanny sets MALLOC_TRIM_THRESHOLD_=65536 in its workers' environment, which fixes glibc's
+    # thresholds: every chunk's arrays are then mapped and unmapped, and a Monte Carlo takes 2.5-3x as long
+    # (docs/deployment.md, "A dask cluster"). Unset, as the deployment guide's dask configuration does.
+    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+        cluster = LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None)
     client = Client(cluster, set_as_default=False)
     client.run(tasks.warm_up)                       # as a --preload'ed worker would be warm
     return DaskBackend(client=client), lambda: (client.close(), cluster.close())

@@ -344,10 +344,10 @@ async def drive_attack(args, base: str, server_pid: int) -> dict:
     """The attack scenario: two attacker tabs running the page's largest Monte Carlo runs throughout, the
     class (``args.sessions`` editing sessions) measured as :func:`drive` measures them; then the class
     leaves, the attacker's tabs close while a job runs, and the process tree's CPU is sampled every 0.5 s."""
-    sys.path.insert(0, str(args.root.resolve()))
+    sys.path.insert(0, str(ROOT))
     from workbench.jobs.settings import Settings
 
-    settings = Settings.from_env()                 # the server's (the same environment)
+    settings = Settings.from_env()                 # the server's caps (the same environment; --root: this copy's)
     attackers = [Attacker(base, kind, 100 + k, settings.sample_cap(recon))
                  for k, (kind, (_, recon)) in enumerate(ATTACK.items())]
     stop = asyncio.Event()

@@ -38,3 +38,7 @@ def crash(*, progress, cancel):
 
 def pid(*, progress, cancel) -> int:
     return os.getpid()
+
+
+def niceness(*, progress, cancel) -> int:
+    return os.nice(0)

@@ -7,6 +7,7 @@ shared by the sessions."""
 
 from __future__ import annotations
 
+import os
 import time
 
 import pytest
@@ -299,3 +300,13 @@ def test_an_unreachable_scheduler_fails_jobs_with_a_message():
 
 def test_the_pool_uses_a_start_method_safe_in_a_threaded_server(pool):
     assert pool.method in ("forkserver", "spawn")
+
+
+def test_the_pools_workers_yield_the_cores_to_the_server(pool):
+    m = Manager(Settings(workers=2, running=1), pool, tick=0.05).start()
+    try:
+        m.submit("a", "k", jt.niceness)
+        assert m.wait("a", 30).state == "done"
+        assert m.result("k") == min(19, os.nice(0) + backends.NICE)
+    finally:
+        m.shutdown(backend=False)

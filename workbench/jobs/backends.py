@@ -45,6 +45,9 @@ _LOG = logging.getLogger(__name__)
 
 #: Modules the fork server imports once, for every process it forks.
 PRELOAD = ("workbench.jobs.tasks",)
+#: Niceness added to a pool process (Unix): under contention for the cores, the server's page runs come first
+#: and the jobs take what is left (an idle core is still the job's in full).
+NICE = 10
 #: Seconds between a dask task's looks at its cancel flag and progress (each is a round trip to the scheduler).
 DASK_LOOK = 0.2
 #: int64 words of a pool slot: sequence number, cancel flag, done, total, step, steps.
@@ -146,16 +149,24 @@ class Handle:
     def release(self) -> None:
         pass
 
+    def on_done(self, callback) -> None:
+        """Call ``callback()`` (in some thread) when the job ends: the manager looks at once, not at its next
+        tick."""
+
 
 # ------------------------------------------------------------------------------------------ process pool --
 
 _SLOTS = None           # in a pool process: the shared slots
 
 
-def _init_worker(slots, warm: bool) -> None:
-    """A pool process starts: keep the shared slots, and warm up (imports, first solves)."""
+def _init_worker(slots, warm: bool, nice: int = NICE) -> None:
+    """A pool process starts: keep the shared slots, yield the cores to the server (:data:`NICE`), and warm
+    up (imports, first solves)."""
     global _SLOTS
     _SLOTS = slots
+    if nice and hasattr(os, "nice"):
+        with contextlib.suppress(OSError):
+            os.nice(nice)
     if warm:
         try:
             from workbench.jobs import tasks
@@ -212,6 +223,9 @@ class PoolHandle(Handle):
 
     def kill(self) -> None:
         self._backend.restart(f"a job did not stop (slot {self._slot})")
+
+    def on_done(self, callback) -> None:
+        self._future.add_done_callback(lambda _: callback())
 
     def release(self) -> None:
         if not self._released:
@@ -382,6 +396,9 @@ class DaskHandle(Handle):
 
     def cancel(self) -> None:
         self._event.set()
+
+    def on_done(self, callback) -> None:
+        self._future.add_done_callback(lambda _: callback())
 
     def kill(self) -> None:
         """Forget the task (dask cannot stop a running task: its thread ends when it sees the flag)."""

@@ -209,6 +209,7 @@ class Manager:
         self._backend_error = ""
         self._backend_retry = 0.0
         self._next_forget = 0.0
+        self._poked = False
         self.finished = 0
 
     # ------------------------------------------------------------------------------------------ life --
@@ -292,6 +293,7 @@ class Manager:
                 self._leave(ticket, REPLACED)
             job.owners[owner] = session
             self._remember(_Ticket(owner, session, job))
+            self._poked = True                       # the manager's thread starts it now, not at its next tick
             self._changed.notify_all()
             return self._status(self._tickets[owner])
 
@@ -311,6 +313,7 @@ class Manager:
             ticket = self._tickets.get(owner)
             if ticket is not None and ticket.job.state in ACTIVE and not ticket.reason:
                 self._leave(ticket, reason)
+                self._poked = True
                 self._changed.notify_all()
 
     def end_session(self, owner: str) -> None:
@@ -409,7 +412,9 @@ class Manager:
             with self._lock:
                 if self._stopping and not self._running:
                     return
-                self._changed.wait(self.tick)
+                if not self._poked:
+                    self._changed.wait(self.tick)
+                self._poked = False
                 if self._stopping and not self._running:
                     return
             try:
@@ -553,6 +558,13 @@ class Manager:
                     job.stop_asked = job.started
                     handle.cancel()
                 self._changed.notify_all()
+            handle.on_done(self._poke)
+
+    def _poke(self) -> None:
+        """A job ended: the manager's thread looks now."""
+        with self._lock:
+            self._poked = True
+            self._changed.notify_all()
 
 
 class InlineHandle(Handle):
