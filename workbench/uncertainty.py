@@ -160,7 +160,14 @@ def run_key(draft: dict, outs: list[str]) -> str:
 
 def stored(key: str):
     """The result of the run ``key`` if some session has made it (None if not)."""
-    return panel.result(key)
+    found = panel.result(key)
+    return found.result if isinstance(found, tasks.Drawn) else found
+
+
+def stored_png(key: str, per_row: int) -> bytes | None:
+    """The histograms of the run ``key`` as its job drew them, if drawn ``per_row`` panels to a row."""
+    found = panel.result(key)
+    return found.png if isinstance(found, tasks.Drawn) and found.per_row == per_row else None
 
 
 def samples(draft: dict) -> int | None:
@@ -207,8 +214,11 @@ def _start(entry_id: str, key: str, outs: list[str], page: str) -> None:
     if problem:                                  # the button is not shown then; a stale click is refused too
         session.flash("error", plain(problem), "montecarlo")
         return
+    ws = session.workspace()
+    method, system = ws.entry(entry_id).method, ws.entry(entry_id).units
+    figure = tasks.Figure(histogram_labels(method, outs, draft, system), analysis.panels_per_row(3))
     try:
-        panel.submit(key, tasks.montecarlo, json.loads(canonical_json(draft)), list(outs))
+        panel.submit(key, tasks.montecarlo, json.loads(canonical_json(draft)), list(outs), figure=figure)
     except jobs.Busy as exc:
         session.flash("warning", plain(str(exc)), "montecarlo")
         return
@@ -376,17 +386,14 @@ def sensitivity_frame(mc, method: str, draft: dict, system: str):
     return pd.DataFrame(rows, columns=["Output", "Inputs ranked by |\u03c1|, with \u03c1"])
 
 
+def histogram_labels(method: str, paths, draft: dict, system: str) -> dict[str, tuple[str, str]]:
+    """Output path -> (its histogram's title, unit label)."""
+    labels = output_labels(method, paths, draft, system)
+    return {p: (labels[p], analysis.unit(output_kind(method, p, draft), system)) for p in paths}
+
+
 def histograms(mc, method: str, draft: dict, system: str) -> list:
-    out = []
-    labels = output_labels(method, mc.outputs, draft, system)
-    for path, s in mc.outputs.items():
-        if not s["n"]:
-            continue
-        kind = output_kind(method, path, draft)
-        h = s["histogram"]
-        out.append(plots.Histogram(labels[path], analysis.unit(kind, system),
-                                   tuple(h["edges"]), tuple(h["counts"]), s["mean"], s["p2_5"], s["p97_5"]))
-    return out
+    return tasks.histograms(mc, histogram_labels(method, list(mc.outputs), draft, system))
 
 
 @st.cache_data(max_entries=32, show_spinner=False)
@@ -406,7 +413,9 @@ def show(form: Form, mc, outs: list[str]) -> None:
     hists = histograms(mc, method, draft, system)
     if hists:
         st.markdown("**Histograms** (solid line: the mean; dashed: the 2.5 % and 97.5 % percentiles)")
-        analysis.show_figure(_histogram_png(key, hists, analysis.panels_per_row(3)), "histograms")
+        per_row = analysis.panels_per_row(3)
+        png = stored_png(key, per_row)                    # drawn by the job, off the server's process
+        analysis.show_figure(png if png is not None else _histogram_png(key, hists, per_row), "histograms")
     left, right = st.columns([2, 3])
     with left:
         tables.show_table(run)

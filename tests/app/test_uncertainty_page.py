@@ -87,6 +87,9 @@ def test_brach2007_example1_continued_montecarlo_matches_crashcalc(deferred):
     run_texts = shown_table(at, uncertainty.run_table(direct))
     assert plain("Negative restitution *") in list(run_texts["Quantity"])
     assert len(at.image) == 1                                          # the histograms
+    key = uncertainty.run_key(case, outs)                              # drawn by the job, as the page draws them
+    drawn = uncertainty.stored_png(key, 3)
+    assert drawn is not None and drawn == tasks.histogram_png(uncertainty.histograms(direct, "colm", case, "US"), 3)
     sens = [t.value for t in at.table if t.value.columns[0] == "Output"]
     assert len(sens) == 1 and sens[0].equals(uncertainty.sensitivity_frame(direct, "colm", case, "US"))
     first = direct.sensitivity["restitution"][0]

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 _LOG = logging.getLogger(__name__)
 
 #: Modules the fork server imports once, for every process it forks.
-PRELOAD = ("workbench.jobs.tasks",)
+PRELOAD = ("workbench.jobs.tasks", "workbench.plots")
 #: Niceness added to a pool process (Unix): under contention for the cores, the server's page runs come first
 #: and the jobs take what is left (an idle core is still the job's in full).
 NICE = 10

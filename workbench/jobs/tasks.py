@@ -7,13 +7,16 @@ without them (the page's own thread, a test) it runs to the end.
 
 * :func:`montecarlo`: :func:`crashcalc.montecarlo.run`, its progress counted per pass: samples of N in
   the first pass, then, when the outputs of N samples exceed the memory budget, the second pass that
-  regenerates them for the exact percentiles (step 2 of 2), again of N; not one count over 2 N.
+  regenerates them for the exact percentiles (step 2 of 2), again of N; not one count over 2 N. Given a
+  :class:`Figure`, it also draws the run's histograms (the page's figure, byte for byte): drawing them is
+  half a second of the server's interpreter otherwise, for every new result.
 * :func:`sweep_plan`: a What-if page's sweep (one input, two, or the impact center along a line).
 """
 
 from __future__ import annotations
 
 import copy
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -36,10 +39,69 @@ def samples_of(case: dict) -> int:
     return DEFAULT_SAMPLES if n is None else int(n)
 
 
+@dataclass(frozen=True)
+class Figure:
+    """The histograms a Monte Carlo job draws after its run: each output's title and unit label (the
+    page's words), and the panels to a row."""
+
+    labels: dict
+    per_row: int = 3
+
+
+@dataclass(frozen=True)
+class Drawn:
+    """A Monte Carlo's result and its histograms as a PNG (None: nothing to draw, or it could not be
+    drawn), drawn ``per_row`` panels to a row."""
+
+    result: mc.MonteCarlo
+    png: bytes | None
+    per_row: int
+
+
+def histograms(result: mc.MonteCarlo, labels: dict) -> list:
+    """The run's :class:`workbench.plots.Histogram` of each output that has values, titled and labelled
+    with ``labels`` (output path -> (title, unit label))."""
+    from workbench import plots
+
+    out = []
+    for path, s in result.outputs.items():
+        if not s["n"]:
+            continue
+        title, unit = labels[path]
+        h = s["histogram"]
+        out.append(plots.Histogram(title, unit, tuple(h["edges"]), tuple(h["counts"]), s["mean"], s["p2_5"],
+                                   s["p97_5"]))
+    return out
+
+
+def histogram_png(hists: list, per_row: int) -> bytes | None:
+    """The histograms as a PNG, or None when there are none or their values cannot be drawn."""
+    import warnings
+
+    from workbench import plots
+
+    if not hists:
+        return None
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            fig = plots.histogram_figure(hists, per_row=per_row)
+        except (ValueError, OverflowError, RuntimeError):
+            return None
+        try:
+            return plots.png_bytes(fig)
+        except (ValueError, OverflowError, RuntimeError):
+            return None
+        finally:
+            plots.close(fig)
+
+
 def montecarlo(case: dict, outputs: list[str], *, chunk: int = batch.DEFAULT_CHUNK,
-               memory_budget: int = mc.MEMORY_BUDGET, progress=None, cancel=None) -> mc.MonteCarlo:
+               memory_budget: int = mc.MEMORY_BUDGET, figure: Figure | None = None, progress=None,
+               cancel=None):
     """:func:`crashcalc.montecarlo.run` of ``case`` for ``outputs``, progress per pass (see the module
-    docstring); ``chunk`` [-] and ``memory_budget`` [B] as there.
+    docstring); ``chunk`` [-] and ``memory_budget`` [B] as there. Returns the
+    :class:`~crashcalc.montecarlo.MonteCarlo`, or with a ``figure`` a :class:`Drawn` (it and its histograms).
 
     >>> from crashcalc import case as cs
     >>> seen = []
@@ -60,7 +122,10 @@ def montecarlo(case: dict, outputs: list[str], *, chunk: int = batch.DEFAULT_CHU
         step = min(passes, 1 + (done - 1) // n) if done > 0 and n > 0 else 1
         say(done - (step - 1) * n, n, step, passes)
 
-    return mc.run(case, outputs, chunk=chunk, memory_budget=memory_budget, progress=per_pass, cancel=cancel)
+    result = mc.run(case, outputs, chunk=chunk, memory_budget=memory_budget, progress=per_pass, cancel=cancel)
+    if figure is None:
+        return result
+    return Drawn(result, histogram_png(histograms(result, figure.labels), figure.per_row), figure.per_row)
 
 
 def line_case(draft: dict, line) -> tuple[dict, list]:
@@ -106,13 +171,14 @@ def sweep_plan(draft: dict, plan, *, progress=None, cancel=None) -> tuple[sweep.
 
 
 def warm_up() -> None:
-    """A job worker's first uses, done when it starts: a forward Monte Carlo on each sheet, a Monte Carlo
-    reconstruction and a sweep of the article's examples, small (about 0.5 s)."""
+    """A job worker's first uses, done when it starts: a forward Monte Carlo on each sheet (one drawn), a
+    Monte Carlo reconstruction and a sweep of the article's examples, small (about 1 s)."""
     from crashcalc import case as cs
     from workbench.examples import EXAMPLES_DIR
 
     colm = cs.load(EXAMPLES_DIR / "colm_example1_continued_montecarlo.json")
-    montecarlo(colm | {"uncertainty": dict(colm["uncertainty"], n=2000)}, ["restitution"])
+    montecarlo(colm | {"uncertainty": dict(colm["uncertainty"], n=2000)}, ["restitution"],
+               figure=Figure({"restitution": ("Restitution e", "")}))
     pim = cs.load(EXAMPLES_DIR / "pim_example2.json")
     pim["uncertainty"] = {"n": 2000, "seed": 1, "inputs": [{"path": "restitution", "distribution": "uniform",
                                                             "low": 0.1, "high": 0.3}]}
