@@ -348,8 +348,10 @@ async def drive_attack(args, base: str, server_pid: int) -> dict:
     from workbench.jobs.settings import Settings
 
     settings = Settings.from_env()                 # the server's caps (the same environment; --root: this copy's)
-    attackers = [Attacker(base, kind, 100 + k, settings.sample_cap(recon))
-                 for k, (kind, (_, recon)) in enumerate(ATTACK.items())]
+    sizes = {kind: settings.sample_cap(recon) for kind, (_, recon) in ATTACK.items()}
+    if args.attack_n:                              # another server's largest (before the caps: 10^7)
+        sizes = dict(zip(ATTACK, args.attack_n))
+    attackers = [Attacker(base, kind, 100 + k, sizes[kind]) for k, kind in enumerate(ATTACK)]
     stop = asyncio.Event()
     errors: list[str] = []
 
@@ -398,7 +400,8 @@ async def drive_attack(args, base: str, server_pid: int) -> dict:
                  for a in attackers},
         "closed_mid_job": mid_job, "tree_cpu_during_class": during, "cpu_after_close": series,
         "below_idle_after_s": below, "idle_cpu": IDLE_CPU, "idle_within_s": IDLE_WITHIN_S,
-        "errors": errors, "settings": settings.describe()}
+        "errors": errors, "settings": settings.describe() if not args.attack_n else
+        f"the attacker's N given: {args.attack_n[0]:,} (reconstruction), {args.attack_n[1]:,} (forward)"}
     res["error_count"] += len(errors)
     res["errors"] = (res["errors"] + errors)[:50]
     return res
@@ -543,6 +546,8 @@ def main() -> None:
     ap.add_argument("--attack", action="store_true",
                     help="the attack scenario: a visitor's two tabs run the page's largest Monte Carlo runs meanwhile")
     ap.add_argument("--attack-lead", type=float, default=5.0, help="seconds the attack runs before the class arrives")
+    ap.add_argument("--attack-n", type=int, nargs=2, metavar=("RECONSTRUCTION", "FORWARD"),
+                    help="the attacker's N instead of the server's caps (a copy without them: --root)")
     ap.add_argument("--after", type=float, default=20.0,
                     help="seconds the CPU is sampled after the attacker's tabs close (default 20)")
     ap.add_argument("--seed", type=int, default=1)
