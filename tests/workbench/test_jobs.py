@@ -165,7 +165,10 @@ def test_a_full_queue_refuses_with_a_message(make):
     assert str(err.value) == ("The server is busy: 1 job is waiting, the most it queues, for the 1 running (at "
                               "most 1 at a time). Try again in a minute.")
     assert m.status("c") is None
-    m.submit("b", "kb", jt.count, 2, 0.01)                  # joining a job takes no room
+    m.submit("b", "kb2", jt.count, 2, 0.01)                 # replacing one's own queued job takes no room
+    assert m.status("b").key == "kb2" and m.counts()["queued"] == 1
+    m.submit("c", "kb2", jt.count, 2, 0.01)                 # nor does joining a job
+    assert m.status("c").state == "queued" and m.counts()["queued"] == 1
     m.cancel("a")
 
 

@@ -328,6 +328,8 @@ class ProcessBackend:
                 self._executor = self._new_executor()
 
     def shutdown(self) -> None:
+        """Kill the processes (a job may be long) and wait for the pool's own thread to see them gone, so
+        that nothing of the pool is left when the interpreter exits."""
         with self._lock:
             ex, self._executor = self._executor, None
         if ex is not None:
@@ -335,7 +337,7 @@ class ProcessBackend:
                 with contextlib.suppress(Exception):
                     proc.kill()
             with contextlib.suppress(Exception):
-                ex.shutdown(wait=False, cancel_futures=True)
+                ex.shutdown(wait=True, cancel_futures=True)
 
 
 # ----------------------------------------------------------------------------------------------- dask --

@@ -166,7 +166,6 @@ class _Ticket:
     reason: str = ""
     progress: Progress | None = None                     # the job's progress when the owner left it
     gone_since: float = 0.0                              # the session was found gone at (0: it was not)
-    seen: float = 0.0
 
 
 class Manager:
@@ -280,7 +279,9 @@ class Manager:
                 return self._status(self._tickets[owner])
             job = self._live.get(key)
             if job is None:
-                waiting = len(self._queue) + 1 - max(0, self.settings.running - len(self._running))
+                mine = ticket is not None and ticket.job.state == QUEUED and not ticket.reason \
+                    and set(ticket.job.owners) == {owner}           # leaves the queue as this one joins it
+                waiting = len(self._queue) + 1 - mine - max(0, self.settings.running - len(self._running))
                 if waiting > self.settings.queue:
                     waiting = len(self._queue)
                     raise Busy(f"The server is busy: {waiting:,} {'job is' if waiting == 1 else 'jobs are'} "
@@ -303,7 +304,6 @@ class Manager:
             ticket = self._tickets.get(owner)
             if ticket is None or (key is not None and ticket.job.key != key):
                 return None
-            ticket.seen = time.monotonic()
             return self._status(ticket)
 
     def cancel(self, owner: str, reason: str = BY_OWNER) -> None:
