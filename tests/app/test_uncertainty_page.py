@@ -286,3 +286,13 @@ def test_removing_the_block_leaves_the_sheet_case():
     run(at)
     after = case_of(at, "colm")
     assert "uncertainty" not in after and {k: v for k, v in before.items() if k != "uncertainty"} == after
+
+
+def test_a_bad_server_setting_is_said_on_the_page_naming_the_variable(monkeypatch):
+    bad = jobs.SettingsError("CRASHCALC_JOB_QUEUE", "must be a whole number from 0 to 10,000; got 'many'")
+    monkeypatch.setattr(jobs, "_SETTINGS", bad)
+    at = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1)
+    (message,) = [e for e in errors(at) if "CRASHCALC_JOB_QUEUE" in e]
+    assert message.startswith("The server's job settings are not valid: CRASHCALC_JOB_QUEUE: must be a whole "
+                              "number from 0 to 10,000; got 'many'")
+    assert not [b for b in at.button if b.key == "montecarlo_run"]
