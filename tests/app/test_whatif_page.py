@@ -231,3 +231,14 @@ def test_a_large_grid_does_not_stop_the_sessions_monte_carlo_unasked(no_jobs):
         until_done(at)
     assert len(table_shown(at)) == 251 * 251
     assert jobs.shared().status(owner(at)).key.startswith("sweep:")        # the Monte Carlo was left
+
+
+def test_a_large_grid_outside_the_valid_range_fails_naming_the_input(no_jobs):
+    at = large_grid(open_analysis("whatif"))
+    at.number_input(key="whatif:pim:US:a.low").set_value(-0.5)
+    run(at)
+    if not any("No sweep" in e for e in errors(at)):
+        until_done(at)
+    (message,) = [e for e in errors(at) if "No sweep" in e]
+    assert "Restitution e" in message and "valid range" in message
+    assert jobs.shared().status(owner(at)).state == "failed" and not at.image
