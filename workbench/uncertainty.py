@@ -29,7 +29,7 @@ from crashcalc.case.blocks import DEFAULT_SAMPLES, DISTRIBUTIONS, MAX_SAMPLES, D
 from crashcalc.case.schema import fields_of
 from crashcalc.checks import CHECKS
 
-from . import analysis, jobs, navigation, plots, session, tables
+from . import analysis, events, jobs, navigation, plots, session, tables
 from .jobs import panel, tasks
 from .sheets import F0, Fmt, Row, Table
 from .text import plain
@@ -48,6 +48,7 @@ DISTRIBUTION_LABELS = {"normal": "Normal (mean, sd)", "uniform": "Uniform (low, 
                        "truncated_normal": "Truncated normal (mean, sd, low, high)"}
 SAMPLING = {"random": "Random", "sobol": "Sobol' points"}
 _JUST_STARTED = "_montecarlo_just_started"
+_RUN_ASKED = "_montecarlo_run_asked"      # the entry whose Run was pressed in this rerun
 
 
 # ------------------------------------------------------------------ the block --
@@ -145,6 +146,7 @@ def outputs(form: Form) -> list[str]:
     return list(ss[key])
 
 
+@events.safe
 def _keep_outputs(key: str, store: str, page: str) -> None:
     navigation.note_commit(page)
     st.session_state[store] = list(st.session_state[key])
@@ -204,19 +206,22 @@ def _n_help(draft: dict) -> str:
     return f"1 to {cap:,} on this server for {kind}, drawn in chunks; the command line runs up to {MAX_SAMPLES:,}."
 
 
-def _start(entry_id: str, key: str, outs: list[str], page: str) -> None:
+@events.handler
+def start_run(entry_id: str, page: str) -> None:
+    """Run pressed: the run is started by :func:`run_panel` of this rerun, after every value typed with the
+    click has been applied, so it runs the inputs on screen (and only when they are valid)."""
     navigation.note_commit(page)
-    draft = session.workspace().entry(entry_id).draft
-    if run_key(draft, outs) != key:
-        session.flash("warning", "The case changed before the run started: press Run again.", "montecarlo")
-        return
+    st.session_state[_RUN_ASKED] = entry_id
+
+
+def _begin(form: Form, key: str, outs: list[str]) -> None:
+    draft = form.entry.draft
     problem = cap_problem(draft)
     if problem:                                  # the button is not shown then; a stale click is refused too
         session.flash("error", plain(problem), "montecarlo")
         return
-    ws = session.workspace()
-    method, system = ws.entry(entry_id).method, ws.entry(entry_id).units
-    figure = tasks.Figure(histogram_labels(method, outs, draft, system), analysis.panels_per_row(3))
+    figure = tasks.Figure(histogram_labels(form.entry.method, outs, draft, form.entry.units),
+                          analysis.panels_per_row(3))
     try:
         panel.submit(key, tasks.montecarlo, json.loads(canonical_json(draft)), list(outs), figure=figure)
     except jobs.Busy as exc:
@@ -225,7 +230,9 @@ def _start(entry_id: str, key: str, outs: list[str], page: str) -> None:
     st.session_state[_JUST_STARTED] = True
 
 
-def _cancel(page: str) -> None:
+@events.safe
+def cancel_run(page: str) -> None:
+    """Cancel, in the job panel's fragment (whose reruns do not apply recorded actions): called at once."""
     navigation.note_commit(page)
     panel.cancel()
 
@@ -263,6 +270,8 @@ def run_panel(form: Form, outs: list[str]):
     if problem:
         st.error(plain(problem))
         return None
+    if st.session_state.pop(_RUN_ASKED, None) == form.entry.id and outs and stored(key) is None:
+        _begin(form, key, outs)
     result = stored(key)
     if result is not None:
         return result
@@ -279,15 +288,15 @@ def run_panel(form: Form, outs: list[str]):
             return stored(key)
     if current is not None and current.active:
         recon = reconstructing(draft)
-        panel.progress_panel(current, lambda s: progress_text(s, recon), on_cancel=_cancel, args=(form.page,),
+        panel.progress_panel(current, lambda s: progress_text(s, recon), on_cancel=cancel_run, args=(form.page,),
                              cancel_key="montecarlo_cancel")
         return None
     problem = cap_problem(draft)
     if problem:
         st.error(plain(problem))
         return None
-    st.button("Run the Monte Carlo", type="primary", key="montecarlo_run", on_click=_start,
-              args=(form.entry.id, key, outs, form.page), disabled=not outs,
+    st.button("Run the Monte Carlo", type="primary", key="montecarlo_run",
+              **events.on_click(start_run, form.entry.id, form.page), disabled=not outs,
               help="Runs as a job on the server (it may wait for a free worker): the page stays usable, and "
                    "Cancel stops it.")
     session.show_flash("montecarlo")
@@ -403,11 +412,26 @@ def _histogram_png(key: str, _hists: list, per_row: int = 3) -> bytes | None:
     return analysis.figure_png(lambda: plots.histogram_figure(_hists, per_row=per_row))
 
 
+def warning_texts(form: Form, mc) -> list[str]:
+    """The run's warnings (:data:`crashcalc.montecarlo.RUN_WARNINGS`) as the page shows them: titled, an
+    output named by its label."""
+    labels = output_options(form)
+    out = []
+    for w in mc.warnings:
+        text = w.message
+        if w.output:
+            text = text.replace(w.output, labels.get(w.output, w.output), 1)
+        out.append(f"**{montecarlo.RUN_WARNINGS[w.code]}.** {plain(text)}")
+    return out
+
+
 def show(form: Form, mc, outs: list[str]) -> None:
     """The results of a finished run: the run, the statistics, the histograms, the sensitivity, downloads."""
     draft, method, system = form.entry.draft, form.sheet, form.system
     key = run_key(draft, outs)
     st.subheader("Results")
+    for text in warning_texts(form, mc):
+        st.warning(text)
     run, stats = run_table(mc), stats_table(mc, method, draft, system)
     tables.show_table(stats)
     hists = histograms(mc, method, draft, system)

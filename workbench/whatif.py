@@ -24,7 +24,7 @@ from crashcalc.checks import CHECKS, CollisionError
 from crashcalc.geometry import cosd, sind
 from crashcalc.units import convert
 
-from . import analysis, jobs, navigation, plots, session, sheet_choice
+from . import analysis, events, jobs, navigation, plots, session, sheet_choice
 from .jobs import panel, tasks
 from .text import plain
 from .widgets import Form
@@ -83,6 +83,7 @@ def kept(widget, where: str, name: str, default, page: str, *args, **kwargs):
     return ss[key]
 
 
+@events.safe
 def _keep(key: str, store: str, page: str) -> None:
     navigation.note_commit(page)
     st.session_state[store] = st.session_state[key]
@@ -116,6 +117,7 @@ def _current(draft: dict, path: str):
     return float(v) if cs.is_number(v) else None
 
 
+@events.safe
 def _on_path(where: str, axis: str, page: str, draft_text: str) -> None:
     """A new input for an axis: its range suggested around the case's value."""
     navigation.note_commit(page)
@@ -226,8 +228,8 @@ def output_choice(form: Form) -> list[str]:
 
 
 def preset_button(form: Form) -> None:
-    st.button("Example 1 \u2192 Example 2: C along vehicle 2's side", key="whatif_preset", on_click=_preset,
-              args=(form.page,), help="The article's two PIM examples differ only in where C is on vehicle 2: "
+    st.button("Example 1 \u2192 Example 2: C along vehicle 2's side", key="whatif_preset", **events.on_click(preset, form.page),
+              help="The article's two PIM examples differ only in where C is on vehicle 2: "
                                       "2.6 ft left of its CG (Fig. 8), then over its rear wheel (Fig. 10). This "
                                       "moves C on the straight line between them and plots \u0394V, the energy "
                                       "loss and the yaw rates (on the PIM sheet's case: load Example 1 or 2 for "
@@ -240,7 +242,8 @@ def example_line() -> tuple[float, float, float, float]:
     return (d1 * float(cosd(p1)), d1 * float(sind(p1)), d2 * float(cosd(p2)), d2 * float(sind(p2)))
 
 
-def _preset(page: str) -> None:
+@events.handler
+def preset(page: str) -> None:
     navigation.note_commit(page)
     sheet_choice.choose("pim")
     ws = session.workspace()
@@ -301,14 +304,21 @@ def _submit(key: str, draft_text: str, plan_text: str) -> str:
     return ""
 
 
-def _run_again(key: str, draft_text: str, plan_text: str, page: str) -> None:
+@events.handler
+def run_again(entry_id: str, key: str, draft_text: str, plan_text: str, page: str) -> None:
+    """Run (again) pressed. Applied after the values typed with the click: when they changed the case, the
+    page starts the sweep of the case on screen by itself, so this one is not submitted."""
     navigation.note_commit(page)
+    if canonical_json(session.workspace().entry(entry_id).draft) != draft_text:
+        return
     problem = _submit(key, draft_text, plan_text)
     if problem:
         session.flash("warning", plain(problem), "whatif")
 
 
-def _cancel(page: str) -> None:
+@events.safe
+def cancel_sweep(page: str) -> None:
+    """Cancel, in the job panel's fragment (whose reruns do not apply recorded actions): called at once."""
     navigation.note_commit(page)
     panel.cancel()
 
@@ -335,8 +345,8 @@ def swept(form: Form, plan: Plan) -> Swept | None:
         if current is not None and current.active and not current.key.startswith(f"{KIND}:"):
             st.info("This session's Monte Carlo is running (Uncertainty page): a session runs one job at a time. "
                     "The sweep starts when you press the button below, which stops the Monte Carlo.")
-            st.button("Stop the Monte Carlo and sweep", key="whatif_run", on_click=_run_again,
-                      args=(key, draft_text, plan_text, form.page))
+            st.button("Stop the Monte Carlo and sweep", key="whatif_run",
+                      **events.on_click(run_again, form.entry.id, key, draft_text, plan_text, form.page))
             return None
         problem = _submit(key, draft_text, plan_text)
         if problem:
@@ -346,7 +356,7 @@ def swept(form: Form, plan: Plan) -> Swept | None:
         if (done := panel.result(key)) is not None:
             return Swept(*done)
     if current.active:
-        panel.progress_panel(current, progress_text, on_cancel=_cancel, args=(form.page,), cancel_key="whatif_cancel")
+        panel.progress_panel(current, progress_text, on_cancel=cancel_sweep, args=(form.page,), cancel_key="whatif_cancel")
         return None
     if current.state == "failed":
         return _failure(current.field, current.message, current.error)
@@ -354,8 +364,8 @@ def swept(form: Form, plan: Plan) -> Swept | None:
     st.warning(f"The sweep of {points(plan):,} points was "
                + ("stopped: it ran for longer than a job may on this server." if current.state == "timed_out"
                   else "cancelled."))
-    st.button("Run the sweep", key="whatif_run", type="primary", on_click=_run_again,
-              args=(key, draft_text, plan_text, form.page))
+    st.button("Run the sweep", key="whatif_run", type="primary",
+              **events.on_click(run_again, form.entry.id, key, draft_text, plan_text, form.page))
     return None
 
 

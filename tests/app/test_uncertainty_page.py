@@ -296,3 +296,37 @@ def test_a_bad_server_setting_is_said_on_the_page_naming_the_variable(monkeypatc
     assert message.startswith("The server's job settings are not valid: CRASHCALC_JOB_QUEUE: must be a whole "
                               "number from 0 to 10,000; got 'many'")
     assert not [b for b in at.button if b.key == "montecarlo_run"]
+
+
+def test_a_run_with_every_sample_refused_says_so_above_its_results():
+    """Issue 15: a run whose every sample is refused showed null statistics and only "Accepted (valid)
+    samples 0 %"; the page now shows the run's warning (its reason and a sample), and no NaN."""
+    at = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1)
+
+    def parallel(case):
+        case["uncertainty"].update(n=400, inputs=[{"path": "vehicles.0.approach_angle", "distribution": "uniform",
+                                                   "low": 89.5, "high": 90.5}])
+    edited(at, "colm", parallel)
+    at = finish(start_run(at))
+    shown = warnings(at)
+    assert any(w.startswith("**No valid sample.** No valid sample: all 400 samples were refused") and
+               "Parallel approach" in w for w in shown), shown
+    for table in at.table:
+        assert not table.value.astype(str).apply(lambda c: c.str.contains("nan", case=False)).any().any()
+    assert not errors(at)
+
+
+def test_run_pressed_with_a_seed_typed_runs_the_seed_typed():
+    """Issue 15: a browser sends a value typed without Enter and the click on Run in one rerun; the run is of
+    the inputs on screen (the seed typed), not of the case before it, and needs no second press."""
+    at = preset(open_analysis("uncertainty"), "uncertainty", EXAMPLE1)
+    [seed] = [w for w in at.number_input if w.label == "Seed"]
+    seed.set_value(11)
+    at.button(key="montecarlo_run").click()
+    at = finish(run(at))
+    assert case_of(at, "colm")["uncertainty"]["seed"] == 11
+    expected = montecarlo.run(case_of(at, "colm"), list(chosen_outputs(at, "colm")))
+    stats = [t for t in at.table if "Mean" in t.value.columns]
+    assert stats and not warnings(at)
+    assert uncertainty.stored(uncertainty.run_key(case_of(at, "colm"), chosen_outputs(at, "colm"))) is not None
+    assert expected.seed == 11
