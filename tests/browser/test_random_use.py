@@ -709,3 +709,61 @@ def test_random_use_keeps_every_value_typed(page, server, tmp_path, seed, steps)
     print(f"seed {seed}: {steps} steps in {time.monotonic() - started:.0f} s")
     if os.environ.get("CRASHCALC_RANDOM_LOG"):
         print("\n".join(log))
+
+
+# ============================================================ what the model found ==
+#
+# Each of these failed on the main of its day (606dcf2): a value typed and then a unit switch that could not
+# write the case in the other units.
+
+def _switch_after_typing(page, server, start: str, path: str, text: str, system: str) -> None:
+    """Open the app in ``start`` units, type ``text`` into ``path`` and, at once, click ``system``."""
+    harness.open_app(page, server.url)
+    if start != "US":
+        harness.set_units(page, start)
+    harness.field(page, path).fill(text)
+    units_option(page, system).click()
+    harness.settle(page)
+
+
+def _refused(page, start: str, path: str, value, field_name: str) -> dict:
+    """The switch was refused with a message naming the field, and the value typed is kept as typed."""
+    assert parse_qs(urlparse(page.url).query)["units"] == [start]
+    assert harness.sidebar(page).get_by_role("radiogroup", name="Units").get_by_role("radio", name=start).is_checked()
+    errors = " ".join(harness.alerts(page, "error"))
+    assert "The units were not switched" in errors and field_name in errors, errors
+    held = harness.url_cases(page)["colm"]
+    assert get_value(held, path) == value
+    return held
+
+
+def test_a_huge_mass_and_a_switch_to_us_keep_the_mass_and_the_page(page, server, tmp_path):
+    """1e308 kg typed in SI, then US clicked: the weight overflowed to infinity, the sidebar raised on it, and the
+    page became Streamlit's "This app has encountered an error" on every run after: the case and the session were
+    lost (a reload brought back the case before the value). The switch is refused, naming the field."""
+    _switch_after_typing(page, server, "SI", "vehicles.0.mass", "1e308", "US")
+    held = _refused(page, "SI", "vehicles.0.mass", 1e308, "vehicles.0.mass")
+    assert harness.field(page, "vehicles.0.mass").input_value() == "1.00e+308"
+    assert same(harness.download_case(page, tmp_path), held)
+    harness.field(page, "vehicles.0.mass").fill("1200")             # corrected, the switch goes through
+    units_option(page, "US").click()
+    harness.settle(page)
+    assert get_value(harness.url_cases(page)["colm"], "vehicles.0.weight") == pytest.approx(
+        1200 / 0.45359237 * 32.17404855643, rel=1e-9)
+
+
+def test_g_zero_and_a_switch_to_si_say_why_the_units_stay(page, server):
+    """g = 0 typed in US (weights given), then SI clicked: the conversion divided by zero; the page showed
+    "Something went wrong in switching the units" and the server logged a traceback. The switch is refused,
+    naming g."""
+    _switch_after_typing(page, server, "US", "g", "0", "SI")
+    assert get_value(_refused(page, "US", "g", 0.0, "g"), "vehicles.0.weight") == 2500
+    assert not page.get_by_text("Something went wrong", exact=False).count()
+
+
+def test_g_zero_and_a_switch_to_us_keep_the_masses(page, server):
+    """g = 0 typed in SI (masses given), then US clicked: every weight became 0 lb (m g with g = 0), and the masses
+    typed were lost without a word; switching back divided by zero. The switch is refused, naming g."""
+    _switch_after_typing(page, server, "SI", "g", "0", "US")
+    held = _refused(page, "SI", "g", 0.0, "g")
+    assert get_value(held, "vehicles.0.mass") == pytest.approx(2500 * 0.45359237 / 32.17404855643, rel=1e-9)
