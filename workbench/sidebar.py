@@ -245,7 +245,10 @@ def _on_units() -> None:
 def set_units(units) -> None:
     """Switch the units"""
     if units in cs.UNIT_SYSTEMS:
-        session.workspace().convert_units(units)
+        try:
+            session.workspace().convert_units(units)
+        except ValueError as exc:             # a case that cannot be written in those units: all stay as typed
+            session.flash("error", f"The units were not switched: {plain(exc)}. Correct that field first.")
 
 
 # ------------------------------------------------------------------ download and link --

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 from dataclasses import dataclass, field
 
 from crashcalc import case as cs
@@ -191,14 +192,22 @@ class Entry:
             self.base = canonical_json(draft)
         self.revision += 1
 
-    def convert(self, units: str) -> None:
-        """The draft (and the draft as opened) in ``units``; a US case given by mass comes back by mass."""
+    def conversion(self, units: str) -> tuple[str, dict, dict]:
+        """What :meth:`convert` writes for ``units``, the entry unchanged: (US size form, draft, draft as
+        opened). ``ValueError`` naming the field when the case cannot be written in ``units``
+        (:func:`converted_units`)."""
+        us_size = self.forms.get("size", "weight") if units == "SI" else self.us_size
+        draft, base = (converted_units(d, units, us_size) for d in (self.draft, json.loads(self.base)))
+        return us_size, draft, base
+
+    def convert(self, units: str, conversion: tuple | None = None) -> None:
+        """The draft (and the draft as opened) in ``units``; a US case given by mass comes back by mass.
+        ``conversion``: :meth:`conversion` computed already. ``ValueError`` (the entry unchanged) when the case
+        cannot be written in ``units``."""
         if self.units == units:
             return
-        if units == "SI":
-            self.us_size = self.forms.get("size", "weight")
+        self.us_size, draft, base = conversion or self.conversion(units)
         unedited = not self.edited
-        draft, base = (converted_units(d, units, self.us_size) for d in (self.draft, json.loads(self.base)))
         self.aside = {}                   # what was set aside is in the other units
         self.set_draft(draft, {**self.forms, "size": "mass" if units == "SI" else self.us_size},
                        cause=("units", units, self.us_size))
@@ -217,7 +226,10 @@ class Entry:
         for r in range(revision + 1, self.revision + 1):
             cause = self.causes[r]
             if cause[0] == "units":
-                without, typed = (converted_units(d, cause[1], cause[2]) for d in (without, typed))
+                try:
+                    without, typed = (converted_units(d, cause[1], cause[2]) for d in (without, typed))
+                except ValueError as exc:
+                    raise Unreplayable(f"it cannot be written in {cause[1]} units ({exc})") from None
             elif cause[0] == "same":
                 continue
             elif cause[0] == "form":
@@ -233,11 +245,77 @@ class Entry:
 
 def converted_units(draft: dict, units: str, us_size: str = "weight") -> dict:
     """A draft in ``units`` as a switch of units writes it: converted with pint, a US case given by mass
-    (``us_size``) back by mass, every number to :data:`CONVERSION_DIGITS` significant digits."""
+    (``us_size``) back by mass, every number to :data:`CONVERSION_DIGITS` significant digits.
+
+    ``ValueError`` naming the field when the switch would lose a number: one too large for ``units`` (it
+    would be infinite), or weights and masses converted through a g that is zero or not a number.
+
+    >>> converted_units({"units": "SI", "vehicles": [{"mass": 1e308}, {}]}, "US")
+    Traceback (most recent call last):
+    ...
+    ValueError: vehicles.0.mass = 1e+308 is too large to write in US units (it would be infinite)
+    """
+    _check_gravity(draft, f"to {units} units")
     out = cs.convert_case(draft, units)
     if units == "US" and us_size == "mass":
         convert.to_size_form(out, "mass")
-    return _rounded(out)
+    out = _rounded(out)
+    _check_finite(draft, out, f"in {units} units")
+    return out
+
+
+#: The fields a unit switch converts through g (a US weight is an SI mass).
+_SIZES = ("weight", "mass")
+
+
+def _holds_size(draft: dict) -> bool:
+    """Whether a unit switch of ``draft`` converts a weight or a mass: a vehicle's, or a block's range of one."""
+    vehicles = draft.get("vehicles")
+    for veh in vehicles if isinstance(vehicles, list) else []:
+        if isinstance(veh, dict) and any(cs.is_number(veh.get(k)) for k in _SIZES):
+            return True
+    for block, key in (("reconstruct", "unknowns"), ("uncertainty", "inputs")):
+        records = draft.get(block).get(key) if isinstance(draft.get(block), dict) else None
+        for rec in records if isinstance(records, list) else []:
+            if isinstance(rec, dict) and isinstance(rec.get("path"), str) and rec["path"].rsplit(".", 1)[-1] in _SIZES:
+                return True
+    return False
+
+
+def _check_gravity(draft: dict, what: str) -> None:
+    """``ValueError`` when the draft's weights or masses would be converted (``what``) through a g that is zero
+    or not a number (a mass m g with g = 0 is a weight of 0: the mass would be lost)."""
+    g = draft.get("g")
+    if g is not None and _holds_size(draft) and not (cs.is_number(g) and g != 0 and math.isfinite(g)):
+        shown = f"{g:g}" if cs.is_number(g) else repr(g)
+        raise ValueError(f"g = {shown}: the vehicles' weights and masses cannot be converted {what} with it; enter g "
+                         "(or empty it: standard gravity) first")
+
+
+def _nonfinite(value, path: str = "") -> list[str]:
+    """The paths of the infinite and NaN numbers in ``value`` (a draft, or part of one)."""
+    if isinstance(value, dict):
+        return [p for k, v in value.items() for p in _nonfinite(v, f"{path}.{k}" if path else str(k))]
+    if isinstance(value, list):
+        return [p for k, v in enumerate(value) for p in _nonfinite(v, f"{path}.{k}")]
+    return [path] if isinstance(value, float) and not math.isfinite(value) else []
+
+
+def _check_finite(before: dict, after: dict, what: str) -> None:
+    """``ValueError`` naming the field of ``before`` that a conversion to ``after`` made infinite (a draft holding
+    one cannot be written as JSON: not in the link, not in a file)."""
+    new = [p for p in _nonfinite(after) if p not in set(_nonfinite(before))]
+    if not new:
+        return
+    path = new[0]
+    if get_value(before, path) is None:           # a US weight from an SI mass, a mass from a weight
+        head, _, last = path.rpartition(".")
+        other = {"weight": "mass", "mass": "weight"}.get(last)
+        if other and get_value(before, f"{head}.{other}") is not None:
+            path = f"{head}.{other}"
+    value = get_value(before, path)
+    shown = f" = {value:.6g}" if cs.is_number(value) else ""
+    raise ValueError(f"{path}{shown} is too large to write {what} (it would be infinite)")
 
 
 def get_value(draft: dict, path: str):
@@ -525,9 +603,12 @@ class Workspace:
         return snap.what
 
     def convert_units(self, units: str) -> None:
-        """Every case in ``units`` (the physics unchanged), those an undo would restore too."""
-        for e in self.entries + (self.undo_snapshot.entries if self.undo_snapshot else []):
-            e.convert(units)
+        """Every case in ``units`` (the physics unchanged), those an undo would restore too; or, when one of
+        them cannot be written in ``units``, none: ``ValueError`` naming its field."""
+        entries = self.entries + (self.undo_snapshot.entries if self.undo_snapshot else [])
+        conversions = [(e, e.conversion(units)) for e in entries if e.units != units]
+        for e, conversion in conversions:
+            e.convert(units, conversion)
         if self.undo_snapshot is not None:
             self.undo_snapshot.units = units
         self.units = units
@@ -637,7 +718,15 @@ def converted(draft: dict, kind: str, form: str, forms: dict, solved=None) -> tu
     """A copy of ``draft`` with the fields of ``kind`` given in ``form`` (``forms``: the entry's other forms;
     ``solved``: the case's worksheet result, which the impulse ratio needs), and what is left to enter
     ("" when every number carried over). ``ValueError`` saying which field stops the conversion (a
-    half-entered vector, a missing mass, an unsolved case)."""
+    half-entered vector, a missing mass, an unsolved case, a number the switch would lose)."""
+    if kind == "size":
+        _check_gravity(draft, f"as {form}")
+    out, note = _converted(draft, kind, form, forms, solved)
+    _check_finite(draft, out, f"as {form}")
+    return out, note
+
+
+def _converted(draft: dict, kind: str, form: str, forms: dict, solved=None) -> tuple[dict, str]:
     out = copy.deepcopy(draft)
     to_form = form_functions(kind)[1]
     if kind == "ratio":

@@ -749,7 +749,7 @@ def test_a_huge_mass_and_a_switch_to_us_keep_the_mass_and_the_page(page, server,
     units_option(page, "US").click()
     harness.settle(page)
     assert get_value(harness.url_cases(page)["colm"], "vehicles.0.weight") == pytest.approx(
-        1200 / 0.45359237 * 32.17404855643, rel=1e-9)
+        1200 / 0.45359237, rel=1e-9)
 
 
 def test_g_zero_and_a_switch_to_si_say_why_the_units_stay(page, server):
@@ -766,4 +766,4 @@ def test_g_zero_and_a_switch_to_us_keep_the_masses(page, server):
     typed were lost without a word; switching back divided by zero. The switch is refused, naming g."""
     _switch_after_typing(page, server, "SI", "g", "0", "US")
     held = _refused(page, "SI", "g", 0.0, "g")
-    assert get_value(held, "vehicles.0.mass") == pytest.approx(2500 * 0.45359237 / 32.17404855643, rel=1e-9)
+    assert get_value(held, "vehicles.0.mass") == pytest.approx(2500 * 0.45359237, rel=1e-9)
