@@ -767,3 +767,25 @@ def test_g_zero_and_a_switch_to_us_keep_the_masses(page, server):
     _switch_after_typing(page, server, "SI", "g", "0", "US")
     held = _refused(page, "SI", "g", 0.0, "g")
     assert get_value(held, "vehicles.0.mass") == pytest.approx(2500 * 0.45359237, rel=1e-9)
+
+
+def test_undo_of_an_example_keeps_a_case_added_after_it(page, server, tmp_path):
+    """An example loaded, then New case and a case typed into it, then Undo (to have the cases before the example
+    back): the new case and everything typed into it were gone from the library, with no undo of that (Undo put
+    back the library as it stood before the example). Undo restores the cases the example replaced, and keeps
+    the cases added since."""
+    harness.open_app(page, server.url)
+    harness.load_example(page, "Example 1")
+    sidebar_button(page, "New case").click()
+    harness.settle(page)
+    harness.field(page, "name").fill("Mine")
+    harness.field(page, "vehicles.0.weight").fill("3100")
+    sidebar_button(page, "Undo: restore the cases before Example 1").click()     # the weight blurred by the click
+    harness.settle(page)
+    assert harness.url_cases(page)["colm"]["name"] == "Example 1 continued"
+    harness.sidebar(page).get_by_role("combobox", name="COLM case shown").click()
+    page.get_by_role("option", name="Mine (edited)", exact=True).click()
+    harness.settle(page)
+    mine = {"method": "colm", "units": "US", "name": "Mine", "vehicles": [{"weight": 3100.0}, {}]}
+    assert harness.url_cases(page)["colm"] == mine
+    assert harness.download_case(page, tmp_path) == mine
