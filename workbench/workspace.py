@@ -405,12 +405,15 @@ def differences(before, after, path: str = "") -> list[tuple[str, object]]:
 
 @dataclass
 class Snapshot:
-    """What one undo restores: every entry, the selection and the units, and what replaced them."""
+    """What one undo restores: every entry, the selection and the units, and what replaced them; ``made``: the
+    ids of the entries right after the replacement (an entry that is none of them, nor of ``entries``, was added
+    since: an undo keeps it)."""
 
     entries: list
     selected: dict
     units: str
     what: str
+    made: frozenset = frozenset()
 
 
 @dataclass
@@ -587,16 +590,20 @@ class Workspace:
             entry.set_draft(copy.deepcopy(case), forms.get(sheet) if forms else None, opened=True,
                             cause=("replace", what))
             entry.convert(target)
+        self.undo_snapshot.made = frozenset(e.id for e in self.entries)
         self.convert_units(target)
 
     def undo(self) -> str | None:
-        """Restore the cases before the last replacement; returns what had replaced them (None: nothing)."""
+        """Restore the cases before the last replacement, keeping the cases added since (after the restored
+        ones); returns what had replaced them (None: nothing)."""
         snap = self.undo_snapshot
         if snap is None:
             return None
         revisions = {e.id: e.revision for e in self.entries}
-        self.entries, self.selected, self.units = snap.entries, snap.selected, snap.units
-        for e in self.entries:
+        known = snap.made | {e.id for e in snap.entries}
+        added = [e for e in self.entries if e.id not in known]
+        self.entries, self.selected, self.units = snap.entries + added, snap.selected, snap.units
+        for e in snap.entries:
             e.revision = max(e.revision, revisions.get(e.id, 0)) + 1
             e.past, e.causes = {}, {e.revision: ("replace", f"the undo of {snap.what}")}
         self.undo_snapshot = None
@@ -700,6 +707,7 @@ class Workspace:
             of_sheet = [k for k, c in enumerate(cases) if c.get("method") == sheet]
             k = chosen.get(sheet, of_sheet[0])
             self.selected[sheet] = self.entries[k].id
+        self.undo_snapshot.made = frozenset(e.id for e in self.entries)
 
 
 # ------------------------------------------------------------ switching forms --

@@ -1,8 +1,11 @@
-"""A switch of units (or of input form) that cannot write a case in the other units is refused, naming the
+"""What the random browser user of issue 15 (tests/browser/test_random_use.py) found losing typed values, in the
+workspace without Streamlit.
+
+A switch of units (or of input form) that cannot write a case in the other units is refused, naming the
 field, and changes no case: a number too large for the other units (it would be infinite, and a draft holding
 one can be written neither in the link nor in a file), weights and masses converted through g = 0 (a mass
-m g with g = 0 is a weight of 0). Found by the random browser user of issue 15
-(tests/browser/test_random_use.py); without Streamlit here.
+m g with g = 0 is a weight of 0). Undo of a replacement restores the cases replaced and keeps the cases added
+since.
 """
 
 from __future__ import annotations
@@ -106,3 +109,29 @@ def test_a_switch_of_the_size_form_that_would_lose_a_number_is_refused():
     with pytest.raises(ValueError, match="^g = 0"):
         ws.switch_form(entry.id, "size", "mass")
     assert entry.draft == before and entry.forms["size"] == "weight"
+
+
+# ------------------------------------------------------------------ undo --
+
+def test_undo_restores_the_cases_replaced_and_keeps_the_cases_added_since():
+    """Found with the same random user: Undo of an example also removed a case added after it, typed into."""
+    ws = workspace()
+    colm = ws.entry("colm")
+    ws.set_value(colm.id, "vehicles.0.weight", 2600.0)
+    ws.replace({"colm": load("colm_example1")}, "Example 1")
+    mine = ws.new_case("colm")
+    ws.set_value(mine.id, "vehicles.0.weight", 3100.0)
+    ws.duplicate(mine.id)
+    assert ws.undo() == "Example 1"
+    assert ws.entry("colm").id == colm.id and ws.entry("colm").draft["vehicles"][0]["weight"] == 2600.0
+    assert [e.name for e in ws.entries] == ["Example 1 continued", "Example 1 (planar)", "New case", "New case (copy)"]
+    assert ws.entries[2] is mine and mine.draft["vehicles"][0]["weight"] == 3100.0
+
+
+def test_undo_of_a_library_file_restores_the_library_and_keeps_a_case_added_since():
+    ws = workspace()
+    before = [e.name for e in ws.entries]
+    ws.open_library({"crashcalc": "library", "cases": [load("colm_example1"), load("pim_example2")]}, "lib.json")
+    added = ws.new_case("pim")
+    ws.undo()
+    assert [e.name for e in ws.entries] == [*before, "New case"] and ws.entries[-1] is added
