@@ -612,8 +612,16 @@ class Workspace:
     def convert_units(self, units: str) -> None:
         """Every case in ``units`` (the physics unchanged), those an undo would restore too; or, when one of
         them cannot be written in ``units``, none: ``ValueError`` naming its field."""
-        entries = self.entries + (self.undo_snapshot.entries if self.undo_snapshot else [])
-        conversions = [(e, e.conversion(units)) for e in entries if e.units != units]
+        snap = self.undo_snapshot
+        conversions = []
+        for e, kept in [(e, False) for e in self.entries] + [(e, True) for e in (snap.entries if snap else [])]:
+            if e.units == units:
+                continue
+            try:
+                conversions.append((e, e.conversion(units)))
+            except ValueError as exc:       # named: the case may not be the one shown
+                where = f" (one of the cases Undo restores, from before {snap.what})" if kept else ""
+                raise ValueError(f"the case {e.name!r}{where}: {exc}") from None
         for e, conversion in conversions:
             e.convert(units, conversion)
         if self.undo_snapshot is not None:

@@ -72,7 +72,8 @@ def test_a_refused_switch_changes_no_case_of_the_workspace():
     ws.set_value(ws.entry("colm").id, "vehicles.1.mass", 1e308)
     before = copy.deepcopy(([e.draft for e in ws.entries], [e.draft for e in ws.undo_snapshot.entries],
                             [(e.base, e.revision, e.us_size) for e in ws.entries]))
-    with pytest.raises(ValueError, match=r"^vehicles[.]1[.]mass = 1e\+308 is too large to write in US units"):
+    with pytest.raises(ValueError, match=r"^the case 'Example 1 continued': vehicles[.]1[.]mass = 1e\+308 is too "
+                                         "large to write in US units"):
         ws.convert_units("US")
     assert ws.units == "SI" and ws.undo_snapshot.units == "SI"
     assert ([e.draft for e in ws.entries], [e.draft for e in ws.undo_snapshot.entries],
@@ -81,6 +82,16 @@ def test_a_refused_switch_changes_no_case_of_the_workspace():
     ws.convert_units("US")
     assert ws.units == "US" and ws.entry("colm").draft["vehicles"][1]["weight"] == pytest.approx(
         1200 / 0.45359237, rel=1e-9)
+
+
+def test_a_case_undo_would_restore_is_named_as_such_when_it_stops_a_switch():
+    ws = workspace("SI")
+    ws.set_value(ws.entry("pim").id, "vehicles.0.mass", 1e308)
+    ws.replace({"pim": load("pim_example2")}, "Example 2")
+    with pytest.raises(ValueError, match=r"^the case 'Example 1 \(planar\)' \(one of the cases Undo restores, from "
+                                         r"before Example 2\): vehicles[.]0[.]mass = 1e\+308"):
+        ws.convert_units("US")
+    assert ws.units == "SI"
 
 
 def test_a_value_typed_before_a_switch_that_it_cannot_follow_is_kept_aside():
