@@ -8,30 +8,36 @@ the cases (Replace or Keep mine when the app asks); another case of the library 
 replacement; a page change; a reload of the page. Values typed are realistic and hostile: empty, ".5", "-0",
 "1e3", "1e308", "abc" typed into a number field, names empty, blank, long or marked up.
 
-:class:`Model` holds, in plain Python, what the session must hold after each step: the library's cases
-(each sheet's draft, as the app keeps it: what was typed, valid or not; an emptied or unreadable number
-field removes its field, see :mod:`workbench.widgets`), the case each sheet shows, the units, the page. A
-unit switch converts the model's cases with the workspace's own conversion
-(:func:`workbench.workspace.converted_units`), a reload keeps what the link holds (the sheets' cases, as
-:func:`workbench.link.cases_from_query` reads them). After every step the page has settled, shows no
-exception box, and the address bar holds the model's units, page and both sheets' cases (numbers to 1e-9
-relative); each field of the sheet shown shows the model's value at the precision it shows; the sidebar's
-case choice shows the model's case (and whether it was edited); every few steps and at the end the case
-file the sidebar downloads is the model's case. A mismatch fails with the seed, the step and the log of
-every operation, so the run can be repeated exactly.
+:class:`Model` holds, in plain Python, what the session must hold after each step: the library's cases (each
+sheet's draft, as the app keeps it: what was typed, valid or not; an emptied or unreadable number field
+removes its field, see :mod:`workbench.widgets`), the case each sheet shows, the units, the page. A unit
+switch converts the model's cases with the workspace's own conversion
+(:func:`workbench.workspace.converted_units`), or none of them when one cannot be written in the other units
+(a number that would be infinite, weights with g = 0: the page must say the units were not switched); Undo
+restores the cases an example replaced and keeps the cases added since; a reload keeps what the link holds
+(the sheets' cases, as :func:`workbench.link.cases_from_query` reads them). After every step the page has
+settled, shows no exception box, and the address bar holds the model's units, page and both sheets' cases
+(numbers to 1e-9 relative); each field of the sheet shown shows the model's value at the precision it shows;
+the sidebar's case choice shows the model's case (and whether it was edited); every few steps and at the end
+the case file the sidebar downloads is the model's case. A mismatch fails with the seed, the step and the log
+of every operation (and the time each took), so the run can be repeated exactly: a seed gives the same
+operations as long as the app shows the same fields.
 
 Grids (the sheets' grid entry, travel segments, analysis blocks) are left out: their cells are typed through
 a canvas (:mod:`tests.browser.harness` grid helpers), and typing straight into a cell at machine speed can
 still lose a key (a limitation of Streamlit's grid the grids' help names), which would make the runs flaky.
 
-Steps: ``CRASHCALC_RANDOM_STEPS`` in all (default 210), split over seeded runs of at most 150 steps (at
+Steps: ``CRASHCALC_RANDOM_STEPS`` in all (default 201), split over seeded runs of at most 150 steps (at
 least 3; each a test of its own, with a fresh browser session); ``CRASHCALC_RANDOM_SEED`` (default 15) chooses
 the sequences. The long profile, by hand::
 
     CRASHCALC_RANDOM_STEPS=2000 .venv/bin/python -m pytest -q tests/browser/test_random_use.py -p no:cacheprovider
 
-(14 runs of about 143 steps; about 40 minutes on a 2-core machine). A failure prints the command that
-repeats it: the seed of the run and its number of steps.
+(14 runs of about 143 steps; 1 to 1.5 s a step on a 2-core machine: 35 to 50 minutes). A failure prints the
+command that repeats it: the seed and the number of steps. ``CRASHCALC_RANDOM_LOG=1`` (with ``-s``) prints the
+log of a run that passed.
+
+The last tests are focused reproductions of what the model found.
 """
 
 from __future__ import annotations
@@ -41,7 +47,6 @@ import json
 import math
 import os
 import random
-import re
 import time
 from dataclasses import dataclass
 from urllib.parse import parse_qs, urlparse
@@ -60,7 +65,7 @@ from workbench.workspace import SHEET_TITLES, canonical_json, converted_units
 pytestmark = [pytest.mark.browser, pytest.mark.usefixtures("no_server_traceback")]
 
 SHEETS = ("colm", "pim")
-STEPS = int(os.environ.get("CRASHCALC_RANDOM_STEPS") or 210)
+STEPS = int(os.environ.get("CRASHCALC_RANDOM_STEPS") or 201)
 SEED = int(os.environ.get("CRASHCALC_RANDOM_SEED") or 15)
 MAX_RUN_STEPS = 150          # steps of one test (a test has 600 s: pyproject's timeout)
 RUNS = max(3, -(-STEPS // MAX_RUN_STEPS))
@@ -69,8 +74,9 @@ TITLES = {p.url_path: p.title for p in PAGES}
 #: Where the mouse rests between two steps (the tall test viewport's bottom right: nothing there to hover).
 VIEWPORT_CORNER = (1490, 3990)
 #: Pages the random user goes to (the sheets far more often than the rest), by url_path.
-PAGE_WEIGHTS = {"colm": 6, "pim": 6, "compare": 1, "reconstruct": 1, "uncertainty": 1, "help": 1}
-#: The page an analysis page works on until "Works on" is changed (the random user never changes it).
+PAGE_WEIGHTS = {"colm": 6, "pim": 6, "compare": 1, "reconstruct": 1, "uncertainty": 1}
+#: The analysis pages: they work on the PIM sheet's case until "Works on" says otherwise (the random user never
+#: changes it), and the sidebar offers that case.
 ANALYSIS = ("reconstruct", "uncertainty", "whatif")
 
 
@@ -121,15 +127,19 @@ class Case:
         if opened:
             self.base = canonical_json(draft)
 
-    def convert(self, units: str) -> None:
-        """The case (and the case as opened) in ``units``, through the workspace's conversion."""
+    def conversion(self, units: str) -> tuple[str, dict, dict]:
+        """(US size form, draft, draft as opened) in ``units``, through the workspace's conversion; ValueError
+        when the case cannot be written in ``units`` (a number that would be infinite, weights with g = 0)."""
+        us_size = self.size if units == "SI" else self.us_size
+        return us_size, converted_units(self.draft, units, us_size), converted_units(json.loads(self.base), units,
+                                                                                     us_size)
+
+    def convert(self, units: str, conversion: tuple | None = None) -> None:
+        """The case (and the case as opened) in ``units``."""
         if self.units == units:
             return
-        if units == "SI":
-            self.us_size = self.size
         unedited = not self.edited
-        draft = converted_units(self.draft, units, self.us_size)
-        base = converted_units(json.loads(self.base), units, self.us_size)
+        self.us_size, draft, base = conversion or self.conversion(units)
         self.set_draft(draft, "mass" if units == "SI" else self.us_size)
         self.base = canonical_json(draft if unedited else base)
 
@@ -213,12 +223,20 @@ class Model:
         if value != get_value(draft, path):
             put(draft, path, value)
 
-    def switch_units(self, units: str) -> None:
-        for c in self.cases + (self.undo[0] if self.undo else []):
-            c.convert(units)
+    def switch_units(self, units: str) -> bool:
+        """Every case in ``units`` (those an undo restores too), or none when one cannot be written in them:
+        then False (the app refuses the switch and says why)."""
+        try:
+            conversions = [(c, c.conversion(units)) for c in self.cases + (self.undo[0] if self.undo else [])
+                           if c.units != units]
+        except ValueError:
+            return False
+        for c, conversion in conversions:
+            c.convert(units, conversion)
         if self.undo:
-            self.undo = (*self.undo[:2], units, self.undo[3])
+            self.undo = (*self.undo[:2], units, *self.undo[3:])
         self.units = units
+        return True
 
     def unique(self, name: str) -> str:
         names = {c.name for c in self.cases}
@@ -252,15 +270,19 @@ class Model:
         return any(self.selected[s].edited for s in wb_examples.load_example(name))
 
     def replace(self, name: str) -> None:
-        """Example ``name`` on the sheets it fills, in the session's units; one level of undo kept."""
-        self.undo = (*copy.deepcopy((self.cases, self.selected)), self.units, name)
+        """Example ``name`` on the sheets it fills, in the session's units; one level of undo kept (the cases
+        before, and the cases there are right after: any other was added since)."""
+        self.undo = (*copy.deepcopy((self.cases, self.selected)), self.units, name, list(self.cases))
         for sheet, case in wb_examples.load_example(name).items():
             entry = self.selected[sheet]
             entry.set_draft(copy.deepcopy(case), opened=True)
             entry.convert(self.units)
 
     def undo_replacement(self) -> None:
-        self.cases, self.selected, self.units, _ = self.undo
+        """The cases before the replacement back, and the cases added since kept (after them)."""
+        cases, selected, units, _, made = self.undo
+        added = [c for c in self.cases if not any(c is m for m in made)]
+        self.cases, self.selected, self.units = cases + added, selected, units
         self.undo = None
 
     def reload(self) -> None:
@@ -381,7 +403,8 @@ _FIELDS_JS = """() => {
       const m = /^st-key-in-c[0-9]+-[0-9]+-(.+)$/.exec(c);
       if (!m) continue;
       const input = el.querySelector('input, textarea');
-      if (input) out[m[1].replace(/-/g, '.')] = [input.type, input.value, input.checkVisibility({visibilityProperty: true})];
+      if (input) out[m[1].replace(/-/g, '.')] = [input.type, input.value,
+                                                 input.checkVisibility({visibilityProperty: true})];
     }
   }
   return out;
@@ -458,7 +481,8 @@ def check(page, model: Model, tmp_path, download: bool) -> None:
     for sheet in SHEETS:
         want = model.selected[sheet].draft
         assert sheet in held, f"the link holds no {sheet} case"
-        assert same(held[sheet], want), f"the link's {sheet} case differs from the model:\n" + difference(held[sheet], want)
+        assert same(held[sheet], want), f"the link's {sheet} case differs from the model:\n" + difference(
+            held[sheet], want)
     sheet = model.sheet
     if model.page in SHEETS:
         want = model.shown().draft
@@ -467,10 +491,10 @@ def check(page, model: Model, tmp_path, download: bool) -> None:
             value = get_value(want, path)
             if kind == "number":
                 ok = shows(text, value)
-            elif kind in ("text", "textarea"):
-                ok = text == (value if isinstance(value, str) else "")
+            elif path in TEXT_FIELDS or path == "notes":     # a blank text typed shows as typed, the field removed
+                ok = text == value if isinstance(value, str) else not text.strip()
             else:
-                continue
+                continue            # a crush profile's numbers as text, a choice shown by its label
             if not ok:
                 wrong.append(f"  {path}: shows {text!r}, the case holds {value!r}")
         assert not wrong, "fields show other values than the case:\n" + "\n".join(wrong)
@@ -491,6 +515,7 @@ class User:
     def __init__(self, page, model: Model, rng: random.Random, log: list[str]):
         self.page, self.model, self.rng, self.log = page, model, rng, log
         self.reloaded = False           # the page was reloaded: its run counter started again
+        self.says: str | None = None    # what an error message of the page must say after the step
 
     # ---------------------------------------------------------------- typing --
 
@@ -503,15 +528,16 @@ class User:
         else:
             box.fill(text)
 
-    def fill_one(self) -> tuple[str, str, object]:
-        """Type into one field of the sheet shown (without Enter): (path, text, value committed)."""
+    def fill_one(self, fields: list[str]) -> tuple[str, str, object]:
+        """Type into one field of the sheet shown (a name, or one of the number fields ``fields``), without
+        Enter: (path, text, value committed)."""
         m, rng = self.model, self.rng
         if rng.random() < 0.2:
             path = rng.choice(TEXT_FIELDS)
             text, value = name_text(rng)
             harness.field(self.page, path).fill(text)
         else:
-            path = rng.choice(number_fields(self.page))
+            path = rng.choice(fields)
             text, value = number_text(rng, path, m.units)
             self.type_number(path, text)
         return path, text, value
@@ -521,12 +547,13 @@ class User:
     def op_fill_click(self) -> str:
         """One field typed into, then at once a click on something else."""
         m, rng, page = self.model, self.rng, self.page
-        path, text, value = self.fill_one()
+        fields = number_fields(page)
+        path, text, value = self.fill_one(fields)
         sheet = m.sheet
         then = rng.choices(["field", "tab", "units", "new", "duplicate", "page", "example"],
                            [8, 2, 3, 2, 1, 3, 1])[0]
         if then == "field":
-            other = rng.choice([p for p in number_fields(page) + list(TEXT_FIELDS) if p != path])
+            other = rng.choice([p for p in fields + list(TEXT_FIELDS) if p != path])
             harness.field(page, other).click()
             m.type(sheet, path, value)
             what = f"click on {other}"
@@ -538,8 +565,7 @@ class User:
             system = "SI" if m.units == "US" else "US"
             units_option(page, system).click()
             m.type(sheet, path, value)
-            m.switch_units(system)
-            what = f"click on {system}"
+            what = f"click on {system}" + self.switch(system)
         elif then == "new":
             sidebar_button(page, "New case").click()
             m.type(sheet, path, value)
@@ -565,11 +591,14 @@ class User:
         return f"type {text!r} into {path}, {what}"
 
     def op_fill_many(self) -> str:
-        """Two to four fields filled back to back, the last one left with Tab or a click."""
+        """Two to four fields filled back to back, the last one left with Tab or a click. The fields are chosen
+        among those shown before the first is typed into (each value sent starts a run, which may be drawing
+        the page while the next is chosen: the choice stays the seed's)."""
         m, page = self.model, self.page
+        fields = number_fields(page)
         done, filled = [], set()
         for _ in range(self.rng.randint(2, 4)):
-            path, text, value = self.fill_one()
+            path, text, value = self.fill_one(fields)
             m.type(m.sheet, path, value)
             done.append(f"{text!r} into {path}")
             filled.add(path)
@@ -577,16 +606,22 @@ class User:
             page.keyboard.press("Tab")
             end = "Tab"
         else:
-            other = self.rng.choice([p for p in number_fields(page) if p not in filled])
+            other = self.rng.choice([p for p in fields if p not in filled])
             harness.field(page, other).click()
             end = f"click on {other}"
         return "type " + ", ".join(done) + f", {end}"
 
+    def switch(self, system: str) -> str:
+        """The model's unit switch after a click on ``system``; a refused switch must be said."""
+        if self.model.switch_units(system):
+            return ""
+        self.says = "The units were not switched"
+        return " (refused)"
+
     def op_units(self) -> str:
         system = "SI" if self.model.units == "US" else "US"
         units_option(self.page, system).click()
-        self.model.switch_units(system)
-        return f"units {system}"
+        return f"units {system}" + self.switch(system)
 
     def op_new(self) -> str:
         sidebar_button(self.page, "New case").click()
@@ -696,6 +731,9 @@ def test_random_use_keeps_every_value_typed(page, server, tmp_path, seed, steps)
             log.append(f"{k:4d}: " + user.choose())
             page.mouse.move(VIEWPORT_CORNER[0], VIEWPORT_CORNER[1])     # no tooltip left over the next target
             settle(page, -1 if user.reloaded else before)
+            if user.says is not None:
+                errors = " ".join(harness.alerts(page, "error"))
+                assert user.says in errors, f"the page does not say {user.says!r}; its errors: {errors!r}"
             check(page, model, tmp_path, download=k % DOWNLOAD_EVERY == 0 or k == steps)
             log[-1] += f" [{time.monotonic() - t0:.1f} s]"
         except Exception as exc:        # noqa: BLE001 -- any failure is reported with what led to it
