@@ -72,9 +72,20 @@ def safe(fn: Callable) -> Callable:
 
 def _name(fn: Callable) -> str:
     name = f"{fn.__module__}:{fn.__qualname__}"
-    if HANDLERS.get(name) is not fn:
+    known = HANDLERS.get(name)
+    if known is not fn and not _same_definition(known, fn):
         raise ValueError(f"{name} is not a registered handler (decorate it with workbench.events.handler)")
     return name
+
+
+def _same_definition(a, b) -> bool:
+    """Whether two functions are one definition run twice. A page's handlers (the Cases page's) are defined
+    anew by every run of the page, in every session: a button one session drew names the function of its
+    run, which another session's run of the page has replaced in :data:`HANDLERS` since (so such a handler
+    uses only what its page imports, never the page's own variables)."""
+    ca, cb = getattr(a, "__code__", None), getattr(b, "__code__", None)
+    return ca is not None and cb is not None and (ca.co_filename, ca.co_firstlineno) == (cb.co_filename,
+                                                                                       cb.co_firstlineno)
 
 
 @dataclass
