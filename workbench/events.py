@@ -55,14 +55,17 @@ def handler(fn: Callable) -> Callable:
 
 def safe(fn: Callable) -> Callable:
     """A widget callback that can never take the page down: an unexpected exception is logged with its
-    traceback and reported by :func:`show_fault`; nothing else happens (a callback here only records or
-    keeps a choice, so there is nothing to restore)."""
+    traceback and reported by :func:`show_fault`, and what the callback had recorded before it failed is
+    dropped (a grid's first cells, say), so the message's "nothing was changed" holds; nothing else happens
+    (a callback here only records or keeps a choice, so there is nothing to restore)."""
     @functools.wraps(fn)
     def callback(*args, **kwargs):
+        mark = len(st.session_state.get(_QUEUE, ()))
         try:
             return fn(*args, **kwargs)
         except Exception:               # noqa: BLE001
             _LOG.error("unexpected failure in the callback %s:\n%s", fn.__qualname__, traceback.format_exc())
+            del st.session_state.get(_QUEUE, [])[mark:]
             st.session_state[_FAULT] = "taking in what you did"
             return None
 
