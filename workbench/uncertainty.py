@@ -208,8 +208,11 @@ def _n_help(draft: dict) -> str:
 
 @events.handler
 def start_run(entry_id: str, page: str) -> None:
-    """Run pressed: the run is started by :func:`run_panel` of this rerun, after every value typed with the
-    click has been applied, so it runs the inputs on screen (and only when they are valid)."""
+    """Start the Monte Carlo run
+
+    Run pressed: the run is started by :func:`run_panel` of this rerun, after every value typed with the
+    click has been applied, so it runs the inputs on screen (and only when they are valid). The first line
+    is what a failure message says failed (:func:`workbench.events.guarded`)."""
     navigation.note_commit(page)
     st.session_state[_RUN_ASKED] = entry_id
 

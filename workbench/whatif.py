@@ -244,6 +244,7 @@ def example_line() -> tuple[float, float, float, float]:
 
 @events.handler
 def preset(page: str) -> None:
+    """Set up the article's example of C along vehicle 2's side"""
     navigation.note_commit(page)
     sheet_choice.choose("pim")
     ws = session.workspace()
@@ -306,8 +307,11 @@ def _submit(key: str, draft_text: str, plan_text: str) -> str:
 
 @events.handler
 def run_again(entry_id: str, key: str, draft_text: str, plan_text: str, page: str) -> None:
-    """Run (again) pressed. Applied after the values typed with the click: when they changed the case, the
-    page starts the sweep of the case on screen by itself, so this one is not submitted."""
+    """Run the sweep
+
+    Run (again) pressed. Applied after the values typed with the click: when they changed the case, the
+    page starts the sweep of the case on screen by itself, so this one is not submitted. The first line is
+    what a failure message says failed (:func:`workbench.events.guarded`)."""
     navigation.note_commit(page)
     if canonical_json(session.workspace().entry(entry_id).draft) != draft_text:
         return
