@@ -402,12 +402,18 @@ class Workspace:
     def apply_typed(self, entry_id: str, revision: int, path: str, value, widget: str = "") -> str | None:
         """A value typed into a field of entry ``entry_id`` showing revision ``revision``: written where it
         belongs now (:meth:`Entry.replayed` when the revision is not the current one), or kept aside in
-        :attr:`unapplied` with the reason. Returns a message for the user when the value's case is gone."""
+        :attr:`unapplied` with the reason. Returns a message for the user when the value's case is gone, or the
+        value is none a case can hold (NaN, an infinity: not written, so every file and link stays writable)."""
         try:
             entry = self.entry(entry_id)
         except KeyError:
             return (f"A value typed into a case that was deleted meanwhile was not applied ({path} = "
                     f"{value!r}).")
+        try:
+            canonical_json(value)
+        except (TypeError, ValueError):         # NaN, an infinity, bytes: no case file or link could hold it
+            return (f"The value typed at {path} was not applied: {repr(value)[:40]} is not a number or text a "
+                    "case can hold.")
         try:
             changes = [(path, value)] if entry.revision == revision else entry.replayed(revision, path, value)
         except Unreplayable as exc:
