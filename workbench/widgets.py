@@ -191,7 +191,7 @@ class Form:
         key = self.key(path)
         if key not in st.session_state:
             v = self.value(path)
-            st.session_state[key] = float(v) if cs.is_number(v) and math.isfinite(v) else None
+            st.session_state[key] = finite(v)
         current = st.session_state[key]
         unit = unit_text(spec.kind, self.system)
         text = self.label(path, label or spec.label)
@@ -450,8 +450,25 @@ def cell_text(value) -> str | None:
     if value is None:
         return None
     if cs.is_number(value):
-        return f"{value:.6g}" if math.isfinite(value) else None
+        x = finite(value)
+        return f"{x:.6g}" if x is not None else None
     return str(value)
+
+
+def finite(value) -> float | None:
+    """A draft's number as a field shows it: None for what is no finite float (text, NaN, an integer of
+    hundreds of digits from a hand-edited link: the field shows empty, its problem beside it).
+
+    >>> finite(2500), finite(float("nan")), finite(10 ** 400), finite("0.7"), finite(True)
+    (2500.0, None, None, None, None)
+    """
+    if not cs.is_number(value):
+        return None
+    try:
+        x = float(value)
+    except OverflowError:
+        return None
+    return x if math.isfinite(x) else None
 
 
 def parse_cell(value):
@@ -570,8 +587,8 @@ def number_at(form: Form, path: str, label: str, *, kind: str = "dimensionless",
     key = form.key(path)
     if key not in st.session_state:
         v = form.value(path)
-        ok = cs.is_number(v) and math.isfinite(v)
-        st.session_state[key] = (int(v) if whole and v == int(v) else float(v)) if ok else None
+        x = finite(v)
+        st.session_state[key] = (int(v) if whole and v == int(v) else x) if x is not None else None
     unit = unit_text(kind, form.system)
     where = container if container is not None else st
     where.number_input(f"{label} [{unit}]" if unit else label, value=None, key=key, step=1 if whole else
