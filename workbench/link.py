@@ -61,19 +61,25 @@ _BLOCKS = ("reconstruct", "uncertainty", "ranges")
 
 def draft_shape_problem(draft, sheet: str) -> str | None:
     """Why ``draft`` is not something the ``sheet`` form can show (None when it is): it must be an object
-    of that sheet's method whose vehicles, when given, are a list of two objects; any value may be out of
-    range or of the wrong type (the form marks it), the shape may not.
+    of that sheet's method whose units, when given, are US or SI (every number is shown, and converted, in
+    them) and whose vehicles, when given, are a list of two objects; any other value may be out of range or
+    of the wrong type (the form marks it), the shape may not.
 
     >>> draft_shape_problem({"method": "pim", "vehicles": [{"mass": "heavy"}, {}]}, "pim") is None
     True
     >>> draft_shape_problem({"method": "pim", "vehicles": {"0": {}}}, "pim")
     'vehicles: must be a list of two objects (the two vehicles)'
+    >>> draft_shape_problem({"method": "colm", "units": "furlongs"}, "colm")
+    'units: must be US or SI; got "furlongs"'
     """
     if not isinstance(draft, dict):
         return "must be a case object"
     method = draft.get("method")
     if method != sheet:
         return f'method: the {sheet} sheet needs method "{sheet}"; got {json.dumps(method)[:40]}'
+    units = draft.get("units")
+    if units is not None and units not in cs.UNIT_SYSTEMS:
+        return f"units: must be US or SI; got {json.dumps(units)[:40]}"
     vehicles = draft.get("vehicles")
     if vehicles is not None and not (isinstance(vehicles, list) and len(vehicles) == 2
                                      and all(isinstance(v, dict) for v in vehicles)):
