@@ -62,8 +62,9 @@ _BLOCKS = ("reconstruct", "uncertainty", "ranges")
 def draft_shape_problem(draft, sheet: str) -> str | None:
     """Why ``draft`` is not something the ``sheet`` form can show (None when it is): it must be an object
     of that sheet's method whose units, when given, are US or SI (every number is shown, and converted, in
-    them) and whose vehicles, when given, are a list of two objects; any other value may be out of range or
-    of the wrong type (the form marks it), the shape may not.
+    them) and whose vehicles, when given, are a list of two objects, holding nothing a case file cannot (NaN,
+    an integer of thousands of digits: every run writes the draft to the address bar); any other value may be
+    out of range or of the wrong type (the form marks it), the shape may not.
 
     >>> draft_shape_problem({"method": "pim", "vehicles": [{"mass": "heavy"}, {}]}, "pim") is None
     True
@@ -76,10 +77,10 @@ def draft_shape_problem(draft, sheet: str) -> str | None:
         return "must be a case object"
     method = draft.get("method")
     if method != sheet:
-        return f'method: the {sheet} sheet needs method "{sheet}"; got {json.dumps(method)[:40]}'
+        return f'method: the {sheet} sheet needs method "{sheet}"; got {cs.short(method)}'
     units = draft.get("units")
     if units is not None and units not in cs.UNIT_SYSTEMS:
-        return f"units: must be US or SI; got {json.dumps(units)[:40]}"
+        return f"units: must be US or SI; got {cs.short(units)}"
     vehicles = draft.get("vehicles")
     if vehicles is not None and not (isinstance(vehicles, list) and len(vehicles) == 2
                                      and all(isinstance(v, dict) for v in vehicles)):
@@ -87,6 +88,30 @@ def draft_shape_problem(draft, sheet: str) -> str | None:
     for block in _BLOCKS:
         if block in draft and not isinstance(draft[block], (dict, list)):
             return f"{block}: must be an object"
+    return _unwritable(draft)
+
+
+def _unwritable(value, path: str = "") -> str | None:
+    """Where ``value`` holds what no case, file or link can be written with (NaN, an infinity, an integer of
+    thousands of digits: :func:`crashcalc.case.parse` reads them, so their fields can say so), and what it is.
+
+    >>> _unwritable({"vehicles": [{"weight": float("nan")}, {}]})
+    'vehicles.0.weight: NaN is a value no case file or link can hold'
+    """
+    if isinstance(value, dict):
+        items = value.items()
+    elif isinstance(value, list):
+        items = enumerate(value)
+    else:
+        try:
+            json.dumps(value, allow_nan=False)
+        except (TypeError, ValueError):
+            return f"{path or 'case'}: {cs.short(value)} is a value no case file or link can hold"
+        return None
+    for key, item in items:
+        found = _unwritable(item, f"{path}.{key}" if path else str(key))
+        if found is not None:
+            return found
     return None
 
 
