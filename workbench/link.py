@@ -93,19 +93,27 @@ def draft_shape_problem(draft, sheet: str) -> str | None:
 
 def _unwritable(value, path: str = "") -> str | None:
     """Where ``value`` holds what no case, file or link can be written with (NaN, an infinity, an integer of
-    thousands of digits: :func:`crashcalc.case.parse` reads them, so their fields can say so), and what it is.
+    thousands of digits, text with a lone surrogate: :func:`crashcalc.case.parse` reads them, so their fields
+    can say so), and what it is.
 
     >>> _unwritable({"vehicles": [{"weight": float("nan")}, {}]})
     'vehicles.0.weight: NaN is a value no case file or link can hold'
+    >>> _unwritable({"vehicles": [{}, {}], "name": "crash " + chr(0xD800)}).startswith("name: ")
+    True
     """
     if isinstance(value, dict):
+        for key in value:
+            try:
+                key.encode("utf-8")
+            except UnicodeEncodeError:
+                return f"{path or 'case'}: a field name that is not valid Unicode text"
         items = value.items()
     elif isinstance(value, list):
         items = enumerate(value)
     else:
         try:
-            json.dumps(value, allow_nan=False)
-        except (TypeError, ValueError):
+            json.dumps(value, allow_nan=False, ensure_ascii=False).encode("utf-8")
+        except (TypeError, ValueError):         # a UnicodeEncodeError is a ValueError
             return f"{path or 'case'}: {cs.short(value)} is a value no case file or link can hold"
         return None
     for key, item in items:
