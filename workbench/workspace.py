@@ -233,11 +233,42 @@ class Entry:
 
 def converted_units(draft: dict, units: str, us_size: str = "weight") -> dict:
     """A draft in ``units`` as a switch of units writes it: converted with pint, a US case given by mass
-    (``us_size``) back by mass, every number to :data:`CONVERSION_DIGITS` significant digits."""
-    out = cs.convert_case(draft, units)
+    (``us_size``) back by mass, every number to :data:`CONVERSION_DIGITS` significant digits. What no
+    conversion can read (an integer too large for a float, a gravity given as text) is kept as it was
+    typed, for its field to name it.
+
+    >>> converted_units({"method": "colm", "units": "US", "g": "x", "vehicles": [{"rest": [10 ** 400, 1.0]}, {}]},
+    ...                 "SI")["vehicles"][0]["rest"] == [10 ** 400, 0.3048]
+    True
+    """
+    aside = _unconvertible(draft)
+    clean = copy.deepcopy(draft)
+    for path, _ in aside:
+        set_path(clean, path, None)
+    out = cs.convert_case(clean, units)
     if units == "US" and us_size == "mass":
         convert.to_size_form(out, "mass")
-    return _rounded(out)
+    out = _rounded(out)
+    for path, value in aside:
+        set_path(out, path, value)
+    return out
+
+
+def _unconvertible(value, path: str = "") -> list[tuple[str, object]]:
+    """(path, value) of each number no float holds in ``value``, and of a gravity that is no number."""
+    if isinstance(value, dict):
+        out = [("g", value["g"])] if not path and value.get("g") is not None and not cs.is_number(value["g"]) \
+            else []
+        return out + [found for k, v in value.items() if isinstance(k, str) and "." not in k
+                      for found in _unconvertible(v, f"{path}.{k}" if path else k)]
+    if isinstance(value, list):
+        return [found for k, v in enumerate(value) for found in _unconvertible(v, f"{path}.{k}")] if path else []
+    if cs.is_number(value) and isinstance(value, int):
+        try:
+            float(value)
+        except OverflowError:
+            return [(path, value)]
+    return []
 
 
 def get_value(draft: dict, path: str):
