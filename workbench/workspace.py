@@ -28,6 +28,8 @@ import copy
 import json
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from crashcalc import case as cs
 from crashcalc.case import convert
 
@@ -235,23 +237,41 @@ def converted_units(draft: dict, units: str, us_size: str = "weight") -> dict:
     """A draft in ``units`` as a switch of units writes it: converted with pint, a US case given by mass
     (``us_size``) back by mass, every number to :data:`CONVERSION_DIGITS` significant digits. What no
     conversion can read (an integer too large for a float, a gravity given as text) is kept as it was
-    typed, for its field to name it.
+    typed, for its field to name it; a number whose converted value no float holds (1e308 ft in metres
+    is fine, 1e308 m in feet is not) becomes a text that says so, for its field to name.
 
     >>> converted_units({"method": "colm", "units": "US", "g": "x", "vehicles": [{"rest": [10 ** 400, 1.0]}, {}]},
     ...                 "SI")["vehicles"][0]["rest"] == [10 ** 400, 0.3048]
     True
+    >>> converted_units({"method": "colm", "units": "SI", "vehicles": [{"rest": [1e308, 1.0]}, {}]},
+    ...                 "US")["vehicles"][0]["rest"]
+    ['1e+308 in SI units: too large to write in US units', 3.28083989501]
     """
     aside = _unconvertible(draft)
     clean = copy.deepcopy(draft)
     for path, _ in aside:
         set_path(clean, path, None)
-    out = cs.convert_case(clean, units)
+    with np.errstate(over="ignore"):
+        out = cs.convert_case(clean, units)
     if units == "US" and us_size == "mass":
         convert.to_size_form(out, "mass")
     out = _rounded(out)
+    for path in _overflowed(out):
+        typed = get_value(draft, path)
+        typed = f"{typed:g} in {draft.get('units') or cs.DEFAULT_UNITS} units: " if cs.is_number(typed) else ""
+        set_path(out, path, f"{typed}too large to write in {units} units")
     for path, value in aside:
         set_path(out, path, value)
     return out
+
+
+def _overflowed(value, path: str = "") -> list[str]:
+    """The paths of the infinities a conversion made of numbers too large for its units."""
+    if isinstance(value, dict):
+        return [p for k, v in value.items() for p in _overflowed(v, f"{path}.{k}" if path else str(k))]
+    if isinstance(value, list):
+        return [p for k, v in enumerate(value) for p in _overflowed(v, f"{path}.{k}")]
+    return [path] if isinstance(value, float) and value in (float("inf"), -float("inf")) else []
 
 
 def _unconvertible(value, path: str = "") -> list[tuple[str, object]]:
