@@ -55,14 +55,17 @@ def handler(fn: Callable) -> Callable:
 
 def safe(fn: Callable) -> Callable:
     """A widget callback that can never take the page down: an unexpected exception is logged with its
-    traceback and reported by :func:`show_fault`; nothing else happens (a callback here only records or
-    keeps a choice, so there is nothing to restore)."""
+    traceback and reported by :func:`show_fault`, and what the callback had recorded before it failed is
+    dropped (a grid's first cells, say), so the message's "nothing was changed" holds; nothing else happens
+    (a callback here only records or keeps a choice, so there is nothing to restore)."""
     @functools.wraps(fn)
     def callback(*args, **kwargs):
+        mark = len(st.session_state.get(_QUEUE, ()))
         try:
             return fn(*args, **kwargs)
         except Exception:               # noqa: BLE001
             _LOG.error("unexpected failure in the callback %s:\n%s", fn.__qualname__, traceback.format_exc())
+            del st.session_state.get(_QUEUE, [])[mark:]
             st.session_state[_FAULT] = "taking in what you did"
             return None
 
@@ -72,9 +75,20 @@ def safe(fn: Callable) -> Callable:
 
 def _name(fn: Callable) -> str:
     name = f"{fn.__module__}:{fn.__qualname__}"
-    if HANDLERS.get(name) is not fn:
+    known = HANDLERS.get(name)
+    if known is not fn and not _same_definition(known, fn):
         raise ValueError(f"{name} is not a registered handler (decorate it with workbench.events.handler)")
     return name
+
+
+def _same_definition(a, b) -> bool:
+    """Whether two functions are one definition run twice. A page's handlers (the Cases page's) are defined
+    anew by every run of the page, in every session: a button one session drew names the function of its
+    run, which another session's run of the page has replaced in :data:`HANDLERS` since (so such a handler
+    uses only what its page imports, never the page's own variables)."""
+    ca, cb = getattr(a, "__code__", None), getattr(b, "__code__", None)
+    return ca is not None and cb is not None and (ca.co_filename, ca.co_firstlineno) == (cb.co_filename,
+                                                                                       cb.co_firstlineno)
 
 
 @dataclass

@@ -61,19 +61,26 @@ _BLOCKS = ("reconstruct", "uncertainty", "ranges")
 
 def draft_shape_problem(draft, sheet: str) -> str | None:
     """Why ``draft`` is not something the ``sheet`` form can show (None when it is): it must be an object
-    of that sheet's method whose vehicles, when given, are a list of two objects; any value may be out of
-    range or of the wrong type (the form marks it), the shape may not.
+    of that sheet's method whose units, when given, are US or SI (every number is shown, and converted, in
+    them) and whose vehicles, when given, are a list of two objects, holding nothing a case file cannot (NaN,
+    an integer of thousands of digits: every run writes the draft to the address bar); any other value may be
+    out of range or of the wrong type (the form marks it), the shape may not.
 
     >>> draft_shape_problem({"method": "pim", "vehicles": [{"mass": "heavy"}, {}]}, "pim") is None
     True
     >>> draft_shape_problem({"method": "pim", "vehicles": {"0": {}}}, "pim")
     'vehicles: must be a list of two objects (the two vehicles)'
+    >>> draft_shape_problem({"method": "colm", "units": "furlongs"}, "colm")
+    'units: must be US or SI; got "furlongs"'
     """
     if not isinstance(draft, dict):
         return "must be a case object"
     method = draft.get("method")
     if method != sheet:
-        return f'method: the {sheet} sheet needs method "{sheet}"; got {json.dumps(method)[:40]}'
+        return f'method: the {sheet} sheet needs method "{sheet}"; got {cs.short(method)}'
+    units = draft.get("units")
+    if units is not None and units not in cs.UNIT_SYSTEMS:
+        return f"units: must be US or SI; got {cs.short(units)}"
     vehicles = draft.get("vehicles")
     if vehicles is not None and not (isinstance(vehicles, list) and len(vehicles) == 2
                                      and all(isinstance(v, dict) for v in vehicles)):
@@ -81,6 +88,38 @@ def draft_shape_problem(draft, sheet: str) -> str | None:
     for block in _BLOCKS:
         if block in draft and not isinstance(draft[block], (dict, list)):
             return f"{block}: must be an object"
+    return _unwritable(draft)
+
+
+def _unwritable(value, path: str = "") -> str | None:
+    """Where ``value`` holds what no case, file or link can be written with (NaN, an infinity, an integer of
+    thousands of digits, text with a lone surrogate: :func:`crashcalc.case.parse` reads them, so their fields
+    can say so), and what it is.
+
+    >>> _unwritable({"vehicles": [{"weight": float("nan")}, {}]})
+    'vehicles.0.weight: NaN is a value no case file or link can hold'
+    >>> _unwritable({"vehicles": [{}, {}], "name": "crash " + chr(0xD800)}).startswith("name: ")
+    True
+    """
+    if isinstance(value, dict):
+        for key in value:
+            try:
+                key.encode("utf-8")
+            except UnicodeEncodeError:
+                return f"{path or 'case'}: a field name that is not valid Unicode text"
+        items = value.items()
+    elif isinstance(value, list):
+        items = enumerate(value)
+    else:
+        try:
+            json.dumps(value, allow_nan=False, ensure_ascii=False).encode("utf-8")
+        except (TypeError, ValueError):         # a UnicodeEncodeError is a ValueError
+            return f"{path or 'case'}: {cs.short(value)} is a value no case file or link can hold"
+        return None
+    for key, item in items:
+        found = _unwritable(item, f"{path}.{key}" if path else str(key))
+        if found is not None:
+            return found
     return None
 
 

@@ -29,6 +29,8 @@ import json
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from crashcalc import case as cs
 from crashcalc.case import convert
 
@@ -192,21 +194,21 @@ class Entry:
             self.base = canonical_json(draft)
         self.revision += 1
 
-    def conversion(self, units: str) -> tuple[str, dict, dict]:
+    def conversion(self, units: str, strict: bool = True) -> tuple[str, dict, dict]:
         """What :meth:`convert` writes for ``units``, the entry unchanged: (US size form, draft, draft as
         opened). ``ValueError`` naming the field when the case cannot be written in ``units``
-        (:func:`converted_units`)."""
+        (:func:`converted_units`; not ``strict``: such a value becomes a text saying so)."""
         us_size = self.forms.get("size", "weight") if units == "SI" else self.us_size
-        draft, base = (converted_units(d, units, us_size) for d in (self.draft, json.loads(self.base)))
+        draft, base = (converted_units(d, units, us_size, strict) for d in (self.draft, json.loads(self.base)))
         return us_size, draft, base
 
-    def convert(self, units: str, conversion: tuple | None = None) -> None:
+    def convert(self, units: str, conversion: tuple | None = None, strict: bool = True) -> None:
         """The draft (and the draft as opened) in ``units``; a US case given by mass comes back by mass.
         ``conversion``: :meth:`conversion` computed already. ``ValueError`` (the entry unchanged) when the case
         cannot be written in ``units``."""
         if self.units == units:
             return
-        self.us_size, draft, base = conversion or self.conversion(units)
+        self.us_size, draft, base = conversion or self.conversion(units, strict)
         unedited = not self.edited
         self.aside = {}                   # what was set aside is in the other units
         self.set_draft(draft, {**self.forms, "size": "mass" if units == "SI" else self.us_size},
@@ -243,24 +245,47 @@ class Entry:
         return differences(without, typed)
 
 
-def converted_units(draft: dict, units: str, us_size: str = "weight") -> dict:
+def converted_units(draft: dict, units: str, us_size: str = "weight", strict: bool = True) -> dict:
     """A draft in ``units`` as a switch of units writes it: converted with pint, a US case given by mass
     (``us_size``) back by mass, every number to :data:`CONVERSION_DIGITS` significant digits.
 
-    ``ValueError`` naming the field when the switch would lose a number: one too large for ``units`` (it
-    would be infinite), or weights and masses converted through a g that is zero or not a number.
+    ``strict`` (a switch the user asks for): ``ValueError`` naming the field when the switch would lose a
+    number: one too large for ``units`` (it would be infinite), or weights and masses converted through a g
+    that is zero or not a number. Not ``strict`` (a hand-edited link whose cases are in other units than its
+    own): such a number becomes a text that says so, for its field to name. Either way, what no conversion
+    can read (an integer too large for a float, a gravity given as text where no weight or mass depends on
+    it) is kept as it was typed, for its field to name it.
 
     >>> converted_units({"units": "SI", "vehicles": [{"mass": 1e308}, {}]}, "US")
     Traceback (most recent call last):
     ...
     ValueError: vehicles.0.mass = 1e+308 is too large to write in US units (it would be infinite)
+    >>> converted_units({"method": "colm", "units": "US", "g": "x", "vehicles": [{"rest": [10 ** 400, 1.0]}, {}]},
+    ...                 "SI")["vehicles"][0]["rest"] == [10 ** 400, 0.3048]
+    True
+    >>> converted_units({"method": "colm", "units": "SI", "vehicles": [{"rest": [1e308, 1.0]}, {}]},
+    ...                 "US", strict=False)["vehicles"][0]["rest"]
+    ['1e+308 in SI units: too large to write in US units', 3.28083989501]
     """
-    _check_gravity(draft, f"to {units} units")
-    out = cs.convert_case(draft, units)
+    if strict:
+        _check_gravity(draft, f"to {units} units")
+    aside = _unconvertible(draft)
+    clean = copy.deepcopy(draft)
+    for path, _ in aside:
+        set_path(clean, path, None)
+    with np.errstate(over="ignore"):
+        out = cs.convert_case(clean, units)
     if units == "US" and us_size == "mass":
         convert.to_size_form(out, "mass")
     out = _rounded(out)
-    _check_finite(draft, out, f"in {units} units")
+    if strict:
+        _check_finite(clean, out, f"in {units} units")
+    for path in _overflowed(out):
+        typed = get_value(draft, path)
+        typed = f"{typed:g} in {draft.get('units') or cs.DEFAULT_UNITS} units: " if cs.is_number(typed) else ""
+        set_path(out, path, f"{typed}too large to write in {units} units")
+    for path, value in aside:
+        set_path(out, path, value)
     return out
 
 
@@ -316,6 +341,32 @@ def _check_finite(before: dict, after: dict, what: str) -> None:
     value = get_value(before, path)
     shown = f" = {value:.6g}" if cs.is_number(value) else ""
     raise ValueError(f"{path}{shown} is too large to write {what} (it would be infinite)")
+
+
+def _overflowed(value, path: str = "") -> list[str]:
+    """The paths of the infinities a conversion made of numbers too large for its units."""
+    if isinstance(value, dict):
+        return [p for k, v in value.items() for p in _overflowed(v, f"{path}.{k}" if path else str(k))]
+    if isinstance(value, list):
+        return [p for k, v in enumerate(value) for p in _overflowed(v, f"{path}.{k}")]
+    return [path] if isinstance(value, float) and value in (float("inf"), -float("inf")) else []
+
+
+def _unconvertible(value, path: str = "") -> list[tuple[str, object]]:
+    """(path, value) of each number no float holds in ``value``, and of a gravity that is no number."""
+    if isinstance(value, dict):
+        out = [("g", value["g"])] if not path and value.get("g") is not None and not cs.is_number(value["g"]) \
+            else []
+        return out + [found for k, v in value.items() if isinstance(k, str) and "." not in k
+                      for found in _unconvertible(v, f"{path}.{k}" if path else k)]
+    if isinstance(value, list):
+        return [found for k, v in enumerate(value) for found in _unconvertible(v, f"{path}.{k}")] if path else []
+    if cs.is_number(value) and isinstance(value, int):
+        try:
+            float(value)
+        except OverflowError:
+            return [(path, value)]
+    return []
 
 
 def get_value(draft: dict, path: str):
@@ -438,8 +489,8 @@ class Workspace:
             if sheet in cases:
                 ws.selected[sheet] = ws.add(cases[sheet]).id
         ws.units = units or next(iter(cases.values())).get("units") or cs.DEFAULT_UNITS
-        for e in ws.entries:
-            e.convert(ws.units)
+        for e in ws.entries:            # a link's cases: a value the units cannot hold is marked, not refused
+            e.convert(ws.units, strict=False)
         return ws
 
     def add(self, draft: dict) -> Entry:
@@ -483,12 +534,18 @@ class Workspace:
     def apply_typed(self, entry_id: str, revision: int, path: str, value, widget: str = "") -> str | None:
         """A value typed into a field of entry ``entry_id`` showing revision ``revision``: written where it
         belongs now (:meth:`Entry.replayed` when the revision is not the current one), or kept aside in
-        :attr:`unapplied` with the reason. Returns a message for the user when the value's case is gone."""
+        :attr:`unapplied` with the reason. Returns a message for the user when the value's case is gone, or the
+        value is none a case can hold (NaN, an infinity: not written, so every file and link stays writable)."""
         try:
             entry = self.entry(entry_id)
         except KeyError:
             return (f"A value typed into a case that was deleted meanwhile was not applied ({path} = "
                     f"{value!r}).")
+        try:
+            canonical_json(value)
+        except (TypeError, ValueError):         # NaN, an infinity, bytes: no case file or link could hold it
+            return (f"The value typed at {path} was not applied: {repr(value)[:40]} is not a number or text a "
+                    "case can hold.")
         try:
             changes = [(path, value)] if entry.revision == revision else entry.replayed(revision, path, value)
         except Unreplayable as exc:
@@ -525,8 +582,8 @@ class Workspace:
             blank = {"method": entry.method, "units": kept.units, "vehicles": [{}, {}]}
             typed = copy.deepcopy(blank)
             set_path(typed, path, kept.value)
-            changes = differences(converted_units(blank, entry.units, entry.us_size),
-                                  converted_units(typed, entry.units, entry.us_size))
+            changes = differences(converted_units(blank, entry.units, entry.us_size, strict=False),
+                                  converted_units(typed, entry.units, entry.us_size, strict=False))
         for p, v in changes:
             set_path(entry.draft, p, v)
 
