@@ -827,3 +827,29 @@ def test_undo_of_an_example_keeps_a_case_added_after_it(page, server, tmp_path):
     mine = {"method": "colm", "units": "US", "name": "Mine", "vehicles": [{"weight": 3100.0}, {}]}
     assert harness.url_cases(page)["colm"] == mine
     assert harness.download_case(page, tmp_path) == mine
+
+
+def test_two_cases_of_one_name_keep_the_sheet_on_the_case_shown(page, server, tmp_path):
+    """Two COLM cases named alike ("Twin", both edited), the first one shown: the next value typed went into it,
+    and then the sheet showed the other one (Streamlit's selectbox sends a choice back as the text it shows, and
+    reads a text two options share as the last of them): the value typed vanished from the screen, and what was
+    typed next went into the other case. The random user met it after an Undo (seed 16000, step 65)."""
+    harness.open_app(page, server.url)
+    sidebar_button(page, "Duplicate").click()
+    harness.settle(page)
+    harness.field(page, "name").fill("Twin")
+    harness.field(page, "name").press("Tab")
+    harness.settle(page)
+    harness.sidebar(page).get_by_role("combobox", name="COLM case shown").click()
+    page.get_by_role("option", name="Example 1 continued", exact=True).click()
+    harness.settle(page)
+    harness.field(page, "name").fill("Twin")
+    harness.field(page, "name").press("Tab")
+    harness.settle(page)
+    for k, weight in enumerate(("2600", "2700")):
+        harness.field(page, "vehicles.0.weight").fill(weight)
+        harness.field(page, "vehicles.0.weight").press("Tab")
+        harness.settle(page)
+        held = harness.url_cases(page)["colm"]
+        assert held["name"] == "Twin" and held["vehicles"][0]["weight"] == float(weight), k
+        assert harness.field(page, "vehicles.0.weight").input_value() == f"{weight}.0", k
