@@ -4,7 +4,7 @@ import streamlit as st
 
 from workbench import diagrams, export, layout, navigation, plots, scenarios, session, tables
 from workbench.text import plain
-from workbench.workspace import SHEET_TITLES
+from workbench.workspace import SHEET_TITLES, unique_labels
 
 layout.header("Scenarios", "Cases of one sheet side by side: scenario A against scenario B (a drag factor of 0.70 "
                            "against 0.56, C at the front against C at the rear wheel). Add scenarios with "
@@ -17,7 +17,8 @@ entries = ws.cases_of(sheet)
 ids = [e.id for e in entries]
 key = f"scenario_cases:{sheet}"
 ss[key] = [k for k in ss.get(key, ids[:4]) if k in ids] or ids[:4]
-names = {e.id: e.name for e in entries}      # a choice sent back by a name no case has now is dropped above
+# Each text names one case (a choice comes back as the text shown); one no case has now is dropped above.
+names = dict(zip(ids, unique_labels([e.name for e in entries])))
 chosen = st.multiselect("Scenarios (the first is the reference)", ids, key=key, max_selections=6,
                         format_func=lambda k: names.get(k, str(k)), on_change=navigation.note_commit,
                         args=("scenarios",))

@@ -20,7 +20,7 @@ from crashcalc import case as cs
 
 from . import events, examples, export, link, navigation, session
 from .text import plain
-from .workspace import SHEET_TITLES, is_library, read_library
+from .workspace import SHEET_TITLES, is_library, read_library, unique_labels
 
 _PENDING = "_pending_replacement"     # what waits for the user's "Replace": (kind, what, cases, units)
 _UPLOAD_REV = "_upload_revision"      # bumped to clear the file uploader after each file
@@ -182,14 +182,15 @@ CASE_CHOICE = "case_choice"
 def _case_choice(ws, sheet: str) -> None:
     """Which library case the sheet shows, and the buttons that add one.
 
-    The choice's options are the entries' ids, shown by name. Streamlit sends a choice back as the text it
-    showed, so a choice made while a name was changing (the case name typed in the same rerun) may come
-    back as a name that no entry has any more: :func:`show_case` then keeps the case shown."""
+    The choice's options are the entries' ids, shown by name (each text names one case:
+    :func:`workbench.workspace.unique_labels`). Streamlit sends a choice back as the text it showed, so a
+    choice made while a name was changing (the case name typed in the same rerun) may come back as a name
+    that no entry has any more: :func:`show_case` then keeps the case shown."""
     entries = ws.cases_of(sheet)
     ids = [e.id for e in entries]
     key = f"{CASE_CHOICE}:{sheet}"
     st.session_state[key] = ws.selected[sheet]
-    names = {e.id: f"{e.name}{' (edited)' if e.edited else ''}" for e in entries}
+    names = dict(zip(ids, unique_labels([f"{e.name}{' (edited)' if e.edited else ''}" for e in entries])))
     st.selectbox(f"{SHEET_TITLES[sheet]} case shown", ids, format_func=lambda k: names.get(k, str(k)), key=key,
                  on_change=_on_case_choice, args=(sheet, key),
                  help="The cases of the library for this sheet; the Cases page renames, orders and deletes them.")

@@ -98,6 +98,27 @@ def canonical_json(case: dict) -> str:
     return json.dumps(case, separators=(",", ":"), allow_nan=False, ensure_ascii=False)
 
 
+def unique_labels(labels: list[str]) -> list[str]:
+    """``labels`` each made unique by a number after it (" #2", " #3", ...) when an earlier one reads the same.
+
+    Streamlit's choice widgets send a choice back as the text they show, and read a text two options share
+    as the last of them: a list of cases shown by name must name each case once (two cases named alike, the
+    first one shown, and the sheet went over to the second at the next click).
+
+    >>> unique_labels(["Twin", "Main St", "Twin", "Twin #2"])
+    ['Twin', 'Main St', 'Twin #2', 'Twin #2 #2']
+    """
+    out, used = [], set()
+    for label in labels:
+        shown, n = label, 1
+        while shown in used:
+            n += 1
+            shown = f"{label} #{n}"
+        used.add(shown)
+        out.append(shown)
+    return out
+
+
 def derive_forms(draft: dict) -> dict[str, str]:
     """The input form of each kind that a case's fields are given in (the first form when none is given)."""
     return {kind: form_functions(kind)[0](draft) for kind in FORMS}
