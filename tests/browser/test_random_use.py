@@ -206,8 +206,24 @@ class Model:
     def shown(self) -> Case:
         return self.selected[self.sheet]
 
-    def labels(self, sheet: str) -> list[str]:
-        return [c.label for c in self.cases if c.draft.get("method") == sheet]
+    def labels(self, sheet: str) -> list[tuple[Case, str]]:
+        """The sheet's cases in library order, each with the text the case choice shows for it: its label,
+        numbered (" #2") when an earlier case's reads the same (each text must name one case)."""
+        out, used = [], set()
+        for c in self.cases:
+            if c.draft.get("method") != sheet:
+                continue
+            text, n = c.label, 1
+            while text in used:
+                n += 1
+                text = f"{c.label} #{n}"
+            used.add(text)
+            out.append((c, text))
+        return out
+
+    def label(self, sheet: str) -> str:
+        """The text of the case the sheet shows in its case choice."""
+        return next(text for c, text in self.labels(sheet) if c is self.selected[sheet])
 
     # ---------------------------------------------------------------- what the user does --
 
@@ -500,7 +516,7 @@ def check(page, model: Model, tmp_path, download: bool) -> None:
         assert not wrong, "fields show other values than the case:\n" + "\n".join(wrong)
     if sheet is not None:
         shown = harness.sidebar(page).get_by_role("combobox", name=f"{SHEET_TITLES[sheet]} case shown").input_value()
-        assert shown == model.shown().label, f"the case choice shows {shown!r}, expected {model.shown().label!r}"
+        assert shown == model.label(sheet), f"the case choice shows {shown!r}, expected {model.label(sheet)!r}"
     if download and model.page in SHEETS:
         got = harness.download_case(page, tmp_path)
         assert same(got, model.shown().draft), "the downloaded case differs from the model:\n" + difference(
@@ -522,7 +538,7 @@ class User:
     def type_number(self, path: str, text: str) -> None:
         box = harness.field(self.page, path)
         if text == "abc":                       # keys, as a user types them (fill refuses text in a number input)
-            box.click()
+            box.focus()                         # (a click may land on the "Press Enter to apply" of a field typed into)
             box.press("Control+a")
             self.page.keyboard.type(text)
         else:
@@ -666,17 +682,14 @@ class User:
         return "asked: Replace" if replace else "asked: Keep mine"
 
     def op_choose(self) -> str:
-        """Another case of the library shown on the sheet (by its unique name in the case choice)."""
+        """Another case of the library shown on the sheet, chosen by its text in the case choice."""
         m, page = self.model, self.page
         sheet = m.sheet
-        labels = m.labels(sheet)
-        choices = [c for c in m.cases if c.draft.get("method") == sheet and c is not m.selected[sheet]
-                   and labels.count(c.label) == 1]
-        case = self.rng.choice(choices)
+        case, text = self.rng.choice([(c, t) for c, t in m.labels(sheet) if c is not m.selected[sheet]])
         harness.sidebar(page).get_by_role("combobox", name=f"{SHEET_TITLES[sheet]} case shown").click()
-        page.get_by_role("option", name=case.label, exact=True).click()
+        page.get_by_role("option", name=text, exact=True).click()
         m.selected[sheet] = case
-        return f"show the case {case.label!r}"
+        return f"show the case {text!r}"
 
     def op_undo(self) -> str:
         what = self.model.undo[3]
