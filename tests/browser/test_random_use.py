@@ -206,8 +206,24 @@ class Model:
     def shown(self) -> Case:
         return self.selected[self.sheet]
 
-    def labels(self, sheet: str) -> list[str]:
-        return [c.label for c in self.cases if c.draft.get("method") == sheet]
+    def labels(self, sheet: str) -> list[tuple[Case, str]]:
+        """The sheet's cases in library order, each with the text the case choice shows for it: its label,
+        numbered (" #2") when an earlier case's reads the same (each text must name one case)."""
+        out, used = [], set()
+        for c in self.cases:
+            if c.draft.get("method") != sheet:
+                continue
+            text, n = c.label, 1
+            while text in used:
+                n += 1
+                text = f"{c.label} #{n}"
+            used.add(text)
+            out.append((c, text))
+        return out
+
+    def label(self, sheet: str) -> str:
+        """The text of the case the sheet shows in its case choice."""
+        return next(text for c, text in self.labels(sheet) if c is self.selected[sheet])
 
     # ---------------------------------------------------------------- what the user does --
 
@@ -500,7 +516,7 @@ def check(page, model: Model, tmp_path, download: bool) -> None:
         assert not wrong, "fields show other values than the case:\n" + "\n".join(wrong)
     if sheet is not None:
         shown = harness.sidebar(page).get_by_role("combobox", name=f"{SHEET_TITLES[sheet]} case shown").input_value()
-        assert shown == model.shown().label, f"the case choice shows {shown!r}, expected {model.shown().label!r}"
+        assert shown == model.label(sheet), f"the case choice shows {shown!r}, expected {model.label(sheet)!r}"
     if download and model.page in SHEETS:
         got = harness.download_case(page, tmp_path)
         assert same(got, model.shown().draft), "the downloaded case differs from the model:\n" + difference(
@@ -522,7 +538,7 @@ class User:
     def type_number(self, path: str, text: str) -> None:
         box = harness.field(self.page, path)
         if text == "abc":                       # keys, as a user types them (fill refuses text in a number input)
-            box.click()
+            box.focus()                         # (a click may land on the "Press Enter to apply" of a field typed into)
             box.press("Control+a")
             self.page.keyboard.type(text)
         else:
@@ -666,17 +682,14 @@ class User:
         return "asked: Replace" if replace else "asked: Keep mine"
 
     def op_choose(self) -> str:
-        """Another case of the library shown on the sheet (by its unique name in the case choice)."""
+        """Another case of the library shown on the sheet, chosen by its text in the case choice."""
         m, page = self.model, self.page
         sheet = m.sheet
-        labels = m.labels(sheet)
-        choices = [c for c in m.cases if c.draft.get("method") == sheet and c is not m.selected[sheet]
-                   and labels.count(c.label) == 1]
-        case = self.rng.choice(choices)
+        case, text = self.rng.choice([(c, t) for c, t in m.labels(sheet) if c is not m.selected[sheet]])
         harness.sidebar(page).get_by_role("combobox", name=f"{SHEET_TITLES[sheet]} case shown").click()
-        page.get_by_role("option", name=case.label, exact=True).click()
+        page.get_by_role("option", name=text, exact=True).click()
         m.selected[sheet] = case
-        return f"show the case {case.label!r}"
+        return f"show the case {text!r}"
 
     def op_undo(self) -> str:
         what = self.model.undo[3]
@@ -827,3 +840,29 @@ def test_undo_of_an_example_keeps_a_case_added_after_it(page, server, tmp_path):
     mine = {"method": "colm", "units": "US", "name": "Mine", "vehicles": [{"weight": 3100.0}, {}]}
     assert harness.url_cases(page)["colm"] == mine
     assert harness.download_case(page, tmp_path) == mine
+
+
+def test_two_cases_of_one_name_keep_the_sheet_on_the_case_shown(page, server, tmp_path):
+    """Two COLM cases named alike ("Twin", both edited), the first one shown: the next value typed went into it,
+    and then the sheet showed the other one (Streamlit's selectbox sends a choice back as the text it shows, and
+    reads a text two options share as the last of them): the value typed vanished from the screen, and what was
+    typed next went into the other case. The random user met it after an Undo (seed 16000, step 65)."""
+    harness.open_app(page, server.url)
+    sidebar_button(page, "Duplicate").click()
+    harness.settle(page)
+    harness.field(page, "name").fill("Twin")
+    harness.field(page, "name").press("Tab")
+    harness.settle(page)
+    harness.sidebar(page).get_by_role("combobox", name="COLM case shown").click()
+    page.get_by_role("option", name="Example 1 continued", exact=True).click()
+    harness.settle(page)
+    harness.field(page, "name").fill("Twin")
+    harness.field(page, "name").press("Tab")
+    harness.settle(page)
+    for k, weight in enumerate(("2600", "2700")):
+        harness.field(page, "vehicles.0.weight").fill(weight)
+        harness.field(page, "vehicles.0.weight").press("Tab")
+        harness.settle(page)
+        held = harness.url_cases(page)["colm"]
+        assert held["name"] == "Twin" and held["vehicles"][0]["weight"] == float(weight), k
+        assert harness.field(page, "vehicles.0.weight").input_value() == f"{weight}.0", k
