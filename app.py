@@ -19,11 +19,13 @@ session.init()
 events.apply()                  # this rerun's typed values, then its actions, each guarded
 with navigation.routed():
     page = navigation.route()
-    sidebar.write_link()        # the address bar holds the cases now, whatever the page does next
+    # the address bar holds the cases now, whatever the page does next; the parts around the page only
+    # draw, and one that fails is said in a line (show_fault) while the rest of the page goes on
+    events.guarded("writing the link", sidebar.write_link, restore=False)
     style.apply()
-    navigation.menu()
-    sidebar.sidebar(navigation.current().sheet)
+    events.guarded("drawing the menu", navigation.menu, restore=False)
+    events.guarded("drawing the sidebar", sidebar.sidebar, navigation.current().sheet, restore=False)
     events.show_fault(sidebar.fault_download)
     with events.guarded_page(sidebar.fault_download):
         page.run()
-    sidebar.write_link()
+    events.guarded("writing the link", sidebar.write_link, restore=False)

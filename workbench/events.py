@@ -205,12 +205,12 @@ def _apply_edit(e: Edit) -> None:
         session.flash("warning", session.plain(message))
 
 
-def guarded(what: str, fn: Callable, *args, **kwargs):
-    """Run ``fn``; on an unexpected exception restore the workspace as it was, log the traceback and keep
-    a plain message for the page (:func:`show_fault`). Streamlit's own control flow (rerun, stop, page
-    switch) passes through."""
+def guarded(what: str, fn: Callable, *args, restore: bool = True, **kwargs):
+    """Run ``fn``; on an unexpected exception restore the workspace as it was (``restore``: False for a
+    part of the page that only draws, such as the sidebar), log the traceback and keep a plain message for
+    the page (:func:`show_fault`). Streamlit's own control flow (rerun, stop, page switch) passes through."""
     ss = st.session_state
-    before = copy.deepcopy(ss[KEY]) if KEY in ss else None
+    before = copy.deepcopy(ss[KEY]) if restore and KEY in ss else None
     try:
         return fn(*args, **kwargs)
     except Exception:                   # noqa: BLE001 -- the point: nothing may take the page down

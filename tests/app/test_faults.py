@@ -569,6 +569,33 @@ def test_a_page_whose_body_fails_shows_the_message_not_a_traceback(page, monkeyp
     assert not faults(at) and at.title
 
 
+@pytest.mark.parametrize("module, name, what", [("sidebar", "sidebar", "drawing the sidebar"),
+                                                 ("navigation", "menu", "drawing the menu"),
+                                                 ("sidebar", "write_link", "writing the link")])
+def test_a_part_around_the_page_that_fails_is_said_and_the_page_goes_on(module, name, what, monkeypatch):
+    """The sidebar, the menu and the link writer run outside the page's guard: each is guarded on its own, so
+    one that fails is said in a line and the page still shows its form and results."""
+    import workbench.navigation
+    import workbench.sidebar
+
+    at = start()
+    before = copy.deepcopy(workspace(at))
+
+    def failing(*args, **kwargs):
+        raise RuntimeError(f"a failure forced in {name}")
+
+    monkeypatch.setattr(getattr(workbench, module), name, failing)
+    at.run()
+    assert not at.exception, [e.value for e in at.exception]
+    assert not [t for t in page_texts(at) if "Traceback" in t]
+    assert [f for f in faults(at) if f.startswith(f"**{FAULT}{what}.**")], faults(at)
+    assert at.title and at.table                        # the page: its title and its results
+    assert workspace(at) == before
+    monkeypatch.undo()
+    run(run(at))                # (a failure at the end of a run, the link written last, is said in the next)
+    assert not faults(at)
+
+
 # ------------------------------------------------------------------ values the case cannot take --
 
 def red_captions(at) -> list[str]:
