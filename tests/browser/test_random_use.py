@@ -27,13 +27,13 @@ Grids (the sheets' grid entry, travel segments, analysis blocks) are left out: t
 a canvas (:mod:`tests.browser.harness` grid helpers), and typing straight into a cell at machine speed can
 still lose a key (a limitation of Streamlit's grid the grids' help names), which would make the runs flaky.
 
-Steps: ``CRASHCALC_RANDOM_STEPS`` in all (default 201), split over seeded runs of at most 150 steps (at
+Steps: ``CRASHCALC_RANDOM_STEPS`` in all (default 201), split over seeded runs of at most 100 steps (at
 least 3; each a test of its own, with a fresh browser session); ``CRASHCALC_RANDOM_SEED`` (default 15) chooses
 the sequences. The long profile, by hand::
 
     CRASHCALC_RANDOM_STEPS=2000 .venv/bin/python -m pytest -q tests/browser/test_random_use.py -p no:cacheprovider
 
-(14 runs of about 143 steps; 1 to 1.5 s a step on a 2-core machine: 35 to 50 minutes). A failure prints the
+(20 runs of 100 steps; 1 to 2 s a step on the shared 2-core machine: 35 to 65 minutes). A failure prints the
 command that repeats it: the seed and the number of steps. ``CRASHCALC_RANDOM_LOG=1`` (with ``-s``) prints the
 log of a run that passed.
 
@@ -67,7 +67,7 @@ pytestmark = [pytest.mark.browser, pytest.mark.usefixtures("no_server_traceback"
 SHEETS = ("colm", "pim")
 STEPS = int(os.environ.get("CRASHCALC_RANDOM_STEPS") or 201)
 SEED = int(os.environ.get("CRASHCALC_RANDOM_SEED") or 15)
-MAX_RUN_STEPS = 150          # steps of one test (a test has 600 s: pyproject's timeout)
+MAX_RUN_STEPS = 100          # steps of one test at most (a test has 600 s, pyproject's timeout: 2.3 s a step seen)
 RUNS = max(3, -(-STEPS // MAX_RUN_STEPS))
 DOWNLOAD_EVERY = 12          # steps between two checks of the downloaded case
 TITLES = {p.url_path: p.title for p in PAGES}
@@ -114,7 +114,7 @@ class Case:
 
     @property
     def label(self) -> str:
-        """How the sidebar's case choice names it."""
+        """How the sidebar's case choice names it (numbered when another reads the same: Model.labels)."""
         return f"{self.name}{' (edited)' if self.edited else ''}"
 
     def set_draft(self, draft: dict, size: str | None = None, opened: bool = False) -> None:
