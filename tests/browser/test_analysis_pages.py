@@ -58,14 +58,14 @@ def test_montecarlo_shows_a_moving_progress_bar_then_its_histograms(page, jobs_s
     page.get_by_role("button", name="Run the Monte Carlo").click()
     bar = page.locator(PROGRESS)
     bar.wait_for(state="visible", timeout=harness.RUN_TIMEOUT)
-    seen = [samples_done(progress_texts(page)[0])]
     assert page.get_by_role("button", name="Cancel").is_visible()
-    while page.locator(PROGRESS).count() and len(seen) < 400:           # the bar moves while the run lasts
+    seen, texts = [], progress_texts(page)       # ("Monte Carlo: starting..." until the worker counts)
+    while texts and len(seen) < 400:             # the bar moves while the run lasts
+        if " of " in texts[0]:
+            seen.append(samples_done(texts[0]))
         page.wait_for_timeout(500)
         texts = progress_texts(page)
-        if texts and "of" in texts[0]:
-            seen.append(samples_done(texts[0]))
-    assert seen == sorted(seen) and seen[-1] > seen[0], seen
+    assert len(seen) >= 2 and seen == sorted(seen) and seen[-1] > seen[0], seen
     page.locator('[data-testid="stImage"] img').first.wait_for(state="visible", timeout=LONG)
     harness.settle(page)
     harness.wait_images(page)
