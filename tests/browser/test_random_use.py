@@ -532,6 +532,7 @@ class User:
         self.page, self.model, self.rng, self.log = page, model, rng, log
         self.reloaded = False           # the page was reloaded: its run counter started again
         self.says: str | None = None    # what an error message of the page must say after the step
+        self.op = ""                    # the operation chosen (op_<name>)
 
     # ---------------------------------------------------------------- typing --
 
@@ -722,8 +723,8 @@ class User:
             ops["choose"] = 4
         if m.undo is not None:
             ops["undo"] = 2
-        name = self.rng.choices(list(ops), list(ops.values()))[0]
-        return getattr(self, f"op_{name}")()
+        self.op = self.rng.choices(list(ops), list(ops.values()))[0]
+        return getattr(self, f"op_{self.op}")()
 
 
 @pytest.mark.parametrize("seed, steps", run_plan(), ids=[f"seed{s}" for s, _ in run_plan()])
@@ -738,9 +739,9 @@ def test_random_use_keeps_every_value_typed(page, server, tmp_path, seed, steps)
     harness.open_app(page, server.url)
     check(page, model, tmp_path, download=True)
     for k in range(1, steps + 1):
+        user = User(page, model, rng, log)
         try:
             t0, before = time.monotonic(), runs(page)
-            user = User(page, model, rng, log)
             log.append(f"{k:4d}: " + user.choose())
             page.mouse.move(VIEWPORT_CORNER[0], VIEWPORT_CORNER[1])     # no tooltip left over the next target
             settle(page, -1 if user.reloaded else before)
@@ -751,7 +752,7 @@ def test_random_use_keeps_every_value_typed(page, server, tmp_path, seed, steps)
             log[-1] += f" [{time.monotonic() - t0:.1f} s]"
         except Exception as exc:        # noqa: BLE001 -- any failure is reported with what led to it
             if len(log) < k:
-                log.append(f"{k:4d}: (the operation itself failed)")
+                log.append(f"{k:4d}: {user.op or 'choosing an operation'}: failed before it was done")
             raise AssertionError(
                 f"seed {seed}, step {k} of {steps}: {exc}\n"
                 f"repeat: CRASHCALC_RANDOM_SEED={SEED} CRASHCALC_RANDOM_STEPS={STEPS} .venv/bin/python -m pytest -q "
@@ -764,8 +765,8 @@ def test_random_use_keeps_every_value_typed(page, server, tmp_path, seed, steps)
 
 # ============================================================ what the model found ==
 #
-# Each of these failed on the main of its day (606dcf2): a value typed and then a unit switch that could not
-# write the case in the other units.
+# Each of these failed on the main of its day (606dcf2): a unit switch that could not write the case in the
+# other units, an Undo that removed a case added after the example it undid, two cases of one name.
 
 def _switch_after_typing(page, server, start: str, path: str, text: str, system: str) -> None:
     """Open the app in ``start`` units, type ``text`` into ``path`` and, at once, click ``system``."""
