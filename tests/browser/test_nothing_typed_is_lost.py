@@ -199,7 +199,7 @@ def test_the_first_click_after_a_list_choice_selects_the_cell(page, server):
     page.wait_for_function("""() => { const td = document.querySelector('[data-testid="stDataFrame"]')
         .querySelector('td[aria-selected="true"]'); return td && td.getAttribute('aria-colindex') === '5'; }""",
                            timeout=2000)
-    page.keyboard.type("0.15")
+    page.keyboard.type("0.15", delay=40)         # faster than a typist; with no delay see the next test's note
     page.keyboard.press("Enter")
     harness.settle(page)
     assert harness.url_cases(page)["pim"]["uncertainty"]["inputs"][0]["low"] == 0.15
