@@ -27,6 +27,7 @@ solves a tiny Monte Carlo of every kind so that its first job does not pay the f
 
 from __future__ import annotations
 
+import abc
 import contextlib
 import importlib
 import logging
@@ -128,23 +129,28 @@ def run_task(call, args: tuple, kwargs: dict, channel: Channel) -> Outcome:
         return Outcome("failed", error=f"the job failed: {type(exc).__name__}: {exc}")
 
 
-class Handle:
+class Handle(abc.ABC):
     """A job handed to a backend (see the module docstring)."""
 
+    @abc.abstractmethod
     def done(self) -> bool:
-        raise NotImplementedError
+        """(each backend's own)"""
 
+    @abc.abstractmethod
     def outcome(self) -> Outcome:
-        raise NotImplementedError
+        """(each backend's own)"""
 
+    @abc.abstractmethod
     def progress(self) -> Progress | None:
-        raise NotImplementedError
+        """(each backend's own)"""
 
+    @abc.abstractmethod
     def cancel(self) -> None:
-        raise NotImplementedError
+        """(each backend's own)"""
 
+    @abc.abstractmethod
     def kill(self) -> None:
-        raise NotImplementedError
+        """(each backend's own)"""
 
     def release(self) -> None:
         pass
