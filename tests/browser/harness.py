@@ -15,6 +15,7 @@ errors are therefore recorded, not failed on.
 
 from __future__ import annotations
 
+import math
 import os
 import socket
 import subprocess
@@ -26,6 +27,8 @@ import urllib.request
 from pathlib import Path
 
 from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
+from crashcalc import case as cs
 
 ROOT = Path(__file__).resolve().parents[2]
 CHROMIUM = "/usr/bin/chromium"
@@ -516,3 +519,13 @@ def active_label(page) -> str:
     return page.evaluate("""() => { const a = document.activeElement;
         return a ? (a.getAttribute('aria-label') || a.innerText || a.tagName).slice(0, 60) : ''; }""")
 
+
+def same(a, b) -> bool:
+    """Equal cases, numbers to 1e-9 relative (a unit switch keeps twelve digits)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
+    if cs.is_number(a) and cs.is_number(b):
+        return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-300)
+    return type(a) is type(b) and a == b

@@ -39,23 +39,12 @@ def units_option(page, system: str):
     return group.locator('[data-testid="stRadioOption"]', has_text=system)
 
 
-def same(a, b) -> bool:
-    """Equal cases, numbers to 1e-9 relative (a unit switch keeps twelve digits)."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
-    if isinstance(a, list) and isinstance(b, list):
-        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
-    if cs.is_number(a) and cs.is_number(b):
-        return a == pytest.approx(b, rel=1e-9, abs=1e-12)
-    return a == b
-
-
 def assert_held(page, tmp_path, sheet: str, expected: dict) -> None:
     """The address bar and the downloaded file both hold ``expected`` for ``sheet``."""
     held = harness.url_cases(page)[sheet]
-    assert same(held, expected), (held, expected)
+    assert harness.same(held, expected), (held, expected)
     got = harness.download_case(page, tmp_path)
-    assert same(got, expected), (got, expected)
+    assert harness.same(got, expected), (got, expected)
 
 
 # ------------------------------------------------------------------ finding 1 --

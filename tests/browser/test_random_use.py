@@ -443,17 +443,6 @@ TEXT_FIELDS = ("name", "vehicles.0.name", "vehicles.1.name")
 
 # ============================================================ comparing ==
 
-def same(a, b) -> bool:
-    """Equal cases, numbers to 1e-9 relative (a unit switch keeps twelve digits)."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
-    if isinstance(a, list) and isinstance(b, list):
-        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
-    if cs.is_number(a) and cs.is_number(b):
-        return math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-300)
-    return type(a) is type(b) and a == b
-
-
 def flat(value, path: str = "") -> dict:
     if isinstance(value, dict):
         return {k: v for key, item in value.items() for k, v in flat(item, f"{path}.{key}" if path else key).items()}
@@ -468,7 +457,7 @@ def difference(got, want) -> str:
         return f"got {got!r}, expected {want!r}"
     g, w = flat(got), flat(want)
     lines = [f"  {p}: got {g.get(p, '<absent>')!r}, expected {w.get(p, '<absent>')!r}"
-             for p in sorted(set(g) | set(w)) if not same(g.get(p, "<absent>"), w.get(p, "<absent>"))]
+             for p in sorted(set(g) | set(w)) if not harness.same(g.get(p, "<absent>"), w.get(p, "<absent>"))]
     return "\n".join(lines) or "  (no path differs: the structure does)"
 
 
@@ -497,7 +486,7 @@ def check(page, model: Model, tmp_path, download: bool) -> None:
     for sheet in SHEETS:
         want = model.selected[sheet].draft
         assert sheet in held, f"the link holds no {sheet} case"
-        assert same(held[sheet], want), f"the link's {sheet} case differs from the model:\n" + difference(
+        assert harness.same(held[sheet], want), f"the link's {sheet} case differs from the model:\n" + difference(
             held[sheet], want)
     sheet = model.sheet
     if model.page in SHEETS:
@@ -519,7 +508,7 @@ def check(page, model: Model, tmp_path, download: bool) -> None:
         assert shown == model.label(sheet), f"the case choice shows {shown!r}, expected {model.label(sheet)!r}"
     if download and model.page in SHEETS:
         got = harness.download_case(page, tmp_path)
-        assert same(got, model.shown().draft), "the downloaded case differs from the model:\n" + difference(
+        assert harness.same(got, model.shown().draft), "the downloaded case differs from the model:\n" + difference(
             got, model.shown().draft)
 
 
@@ -796,7 +785,7 @@ def test_a_huge_mass_and_a_switch_to_us_keep_the_mass_and_the_page(page, server,
     _switch_after_typing(page, server, "SI", "vehicles.0.mass", "1e308", "US")
     held = _refused(page, "SI", "vehicles.0.mass", 1e308, "vehicles.0.mass")
     assert harness.field(page, "vehicles.0.mass").input_value() == "1.00e+308"
-    assert same(harness.download_case(page, tmp_path), held)
+    assert harness.same(harness.download_case(page, tmp_path), held)
     harness.field(page, "vehicles.0.mass").fill("1200")             # corrected, the switch goes through
     units_option(page, "US").click()
     harness.settle(page)
